@@ -1,0 +1,64 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BCM package for LAMMPS: the 3D bonded-cell method.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifdef BODY_CLASS
+// clang-format off
+BodyStyle(bcm/cell,BodyBCMCell);
+// clang-format on
+#else
+
+#ifndef LMP_BODY_BCM_CELL_H
+#define LMP_BODY_BCM_CELL_H
+
+#include "body.h"
+#include "core/polyhedron.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+// One rigid convex polyhedral cell (a potential fragment of a grain).
+// Bonus storage of one cell:
+//   ivalue = {nv, nf, nfv[0..nf-1], vertex ids of face 0, face 1, ...}   (0-based, CCW from outside)
+//   dvalue = {3*nv vertex coords in the principal body frame about the centroid, volume, radius}
+class BodyBCMCell : public Body {
+ public:
+  BodyBCMCell(class LAMMPS *, int, char **);
+  ~BodyBCMCell() override;
+
+  int pack_border_body(struct AtomVecBody::Bonus *, double *) override;
+  int unpack_border_body(struct AtomVecBody::Bonus *, double *) override;
+  void data_body(int, int, int, int *, double *) override;
+  int pack_data_body(tagint, int, double *) override;
+  int write_data_body(FILE *, double *) override;
+  double radius_body(int, int, int *, double *) override;
+
+  int noutrow(int) override;
+  int noutcol() override;
+  void output(int, int, double *) override;
+  int image(int, double, double, int *&, double **&) override;
+
+  // --- access for the BCM commands, fixes and computes ---
+  int max_vertices() const { return nvmax; }
+  bcm::Polyhedron body_shape(int ibonus) const;    // body frame, centroid at origin
+  bcm::Polyhedron lab_shape(int ibonus) const;     // lab frame, at the atom's position
+  double volume(int ibonus) const;
+  // give atom ilocal (a body atom without a shape yet) the shape `lab` (lab frame) of density
+  // `rho`: sets x to the centroid, rmass, radius, quat and principal inertia
+  void assign_shape(int ilocal, const bcm::Polyhedron &lab, double rho);
+
+ private:
+  int nvmax;       // most vertices a cell may have (sizes the communication buffers)
+  int *imflag;
+  double **imdata;
+  std::string store_shape(int ibonus, const bcm::Polyhedron &lab_relative, double mass);
+  void unpack_shape(int ninteger, int ndouble, const int *ifile, const double *dfile,
+                    bcm::Polyhedron &shape, const char *where) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

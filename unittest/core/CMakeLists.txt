@@ -1,0 +1,7 @@
+file(GLOB BCM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${BCM_CORE_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bcm_${name} ${src})
+  target_link_libraries(bcm_${name} PRIVATE bcm_core GTest::gtest_main)
+  add_test(NAME BCM:core:${name} COMMAND bcm_${name})
+endforeach()
