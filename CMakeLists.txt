@@ -49,13 +49,15 @@ target_link_libraries(bcm_core PUBLIC Eigen3::Eigen CGAL::CGAL)
 target_compile_options(bcm_core PRIVATE -Wall -Wextra)
 
 # --- LAMMPS with the BCM styles compiled in --------------------------------------------------
-# only the packages BCM needs: MOLECULE (bonds, molecule ids), BPM (bond-breaking machinery)
+# only the packages BCM needs: MOLECULE (bonds, molecule ids), BPM (bond-breaking machinery),
+# BODY (compute body/local: cell vertices for dumps)
 set(BUILD_MPI ON CACHE BOOL "" FORCE)
 set(BUILD_OMP OFF CACHE BOOL "")
 set(BUILD_SHARED_LIBS ON CACHE BOOL "")        # test programs link fast against liblammps.so
 set(DOWNLOAD_POTENTIALS OFF CACHE BOOL "" FORCE)
 set(PKG_MOLECULE ON CACHE BOOL "" FORCE)
 set(PKG_BPM ON CACHE BOOL "" FORCE)
+set(PKG_BODY ON CACHE BOOL "" FORCE)
 if(EXISTS "${BCM_LAMMPS_ROOT}/src/GRAPHICS")      # dump image moved into a package after 2025
   set(PKG_GRAPHICS ON CACHE BOOL "" FORCE)
 endif()

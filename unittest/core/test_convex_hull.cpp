@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 
@@ -91,5 +92,21 @@ TEST(ConvexHull, RandomHullsProperties)
     const double s = support(h, d);
     for (const Vec3 &v : h.vertices) EXPECT_LE(d.dot(v), s);
     EXPECT_DOUBLE_EQ(d.dot(h.vertices[support_vertex(h, d)]), s);
+  }
+}
+
+TEST(ConvexHull, CanonicalOrder)
+{
+  // same input, same output on every rank and every call: vertices in input order, each face
+  // starting at its lowest vertex, faces sorted
+  std::mt19937_64 rng(7);
+  const std::vector<Vec3> pts = random_on_sphere(30, 1.0, rng);
+  const Polyhedron a = convex_hull(pts), b = convex_hull(pts);
+  ASSERT_EQ(a.vertices.size(), pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(a.vertices[i], pts[i]);
+  EXPECT_EQ(a.faces, b.faces);
+  for (std::size_t f = 0; f < a.faces.size(); ++f) {
+    EXPECT_EQ(a.faces[f][0], *std::min_element(a.faces[f].begin(), a.faces[f].end()));
+    if (f) EXPECT_LT(a.faces[f - 1], a.faces[f]);
   }
 }
