@@ -1,8 +1,8 @@
 #include "core/convex_hull.h"
 
+// Only CGAL's kernel and exact predicates (LGPL-3.0-or-later) are used here; the hull itself
+// is a plain incremental construction, so no GPL-3.0 CGAL package enters LAMMPS (GPL-2.0).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/convex_hull_3.h>
 
 #include <algorithm>
 #include <array>
@@ -15,59 +15,103 @@ namespace bcm {
 namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
-using Mesh = CGAL::Surface_mesh<Point>;
+using Tri = std::array<int, 3>;    // counter-clockwise seen from outside
+using Edge = std::pair<int, int>;
 
 int find_root(std::vector<int> &parent, int i)
 {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
 }
+
+// directed edge -> triangle holding it
+std::map<Edge, int> edge_map(const std::vector<Tri> &tris)
+{
+  std::map<Edge, int> m;
+  for (int t = 0; t < int(tris.size()); ++t)
+    for (int k = 0; k < 3; ++k) m[{tris[t][k], tris[t][(k + 1) % 3]}] = t;
+  return m;
+}
+
+// incremental hull: a point sees a face when it lies strictly on its outer side (exact
+// orientation test); seen faces are replaced by a fan from the point to the horizon
+std::vector<Tri> hull_triangles(const std::vector<Point> &pts)
+{
+  const int n = int(pts.size());
+  int i1 = -1, i2 = -1, i3 = -1;
+  for (int i = 1; i < n && i1 < 0; ++i)
+    if (pts[i] != pts[0]) i1 = i;
+  if (i1 < 0) throw std::invalid_argument("points coincide: their convex hull has no volume");
+  for (int i = 1; i < n && i2 < 0; ++i)
+    if (!CGAL::collinear(pts[0], pts[i1], pts[i])) i2 = i;
+  if (i2 < 0) throw std::invalid_argument("points are collinear: their convex hull has no volume");
+  for (int i = 1; i < n && i3 < 0; ++i)
+    if (CGAL::orientation(pts[0], pts[i1], pts[i2], pts[i]) != CGAL::COPLANAR) i3 = i;
+  if (i3 < 0) throw std::invalid_argument("points are coplanar: their convex hull has no volume");
+  if (CGAL::orientation(pts[0], pts[i1], pts[i2], pts[i3]) == CGAL::POSITIVE) std::swap(i1, i2);
+  std::vector<Tri> tris = {{0, i1, i2}, {0, i3, i1}, {i1, i3, i2}, {i2, i3, 0}};
+
+  for (int p = 1; p < n; ++p) {
+    if (p == i1 || p == i2 || p == i3) continue;
+    std::vector<char> seen(tris.size(), 0);
+    bool any = false;
+    for (std::size_t t = 0; t < tris.size(); ++t)
+      if (CGAL::orientation(pts[tris[t][0]], pts[tris[t][1]], pts[tris[t][2]], pts[p]) == CGAL::POSITIVE)
+        seen[t] = 1, any = true;
+    if (!any) continue;    // inside or on the hull
+    const auto edges = edge_map(tris);
+    std::vector<Tri> next;
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      if (!seen[t]) {
+        next.push_back(tris[t]);
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const int a = tris[t][k], b = tris[t][(k + 1) % 3];
+        if (!seen[edges.at({b, a})]) next.push_back({a, b, p});    // horizon edge
+      }
+    }
+    tris.swap(next);
+  }
+  return tris;
+}
 }    // namespace
 
 Polyhedron convex_hull(const std::vector<Vec3> &input)
 {
+  if (input.size() < 4) throw std::invalid_argument("convex hull needs at least 4 points");
   std::vector<Point> pts;
   pts.reserve(input.size());
   for (const Vec3 &v : input) pts.emplace_back(v.x(), v.y(), v.z());
-  if (pts.size() < 4) throw std::invalid_argument("convex hull needs at least 4 points");
-
-  Mesh mesh;
-  CGAL::convex_hull_3(pts.begin(), pts.end(), mesh);
-  if (CGAL::is_empty(mesh) || mesh.number_of_faces() < 4)
-    throw std::invalid_argument("points are coplanar: their convex hull has no volume");
+  const std::vector<Tri> tris = hull_triangles(pts);
+  const auto edges = edge_map(tris);
 
   // union of adjacent hull triangles that lie in one plane (exact coplanarity test)
-  const int ntri = int(mesh.number_of_faces());
+  const int ntri = int(tris.size());
   std::vector<int> parent(ntri);
   std::iota(parent.begin(), parent.end(), 0);
-  for (auto e : mesh.edges()) {
-    const auto h = mesh.halfedge(e);
-    const auto o = mesh.opposite(h);
-    const Point &a = mesh.point(mesh.source(h));
-    const Point &b = mesh.point(mesh.target(h));
-    const Point &c = mesh.point(mesh.target(mesh.next(h)));
-    const Point &d = mesh.point(mesh.target(mesh.next(o)));
-    if (CGAL::coplanar(a, b, c, d)) {
-      const int fa = find_root(parent, int(mesh.face(h).idx()));
-      const int fb = find_root(parent, int(mesh.face(o).idx()));
-      if (fa != fb) parent[fa] = fb;
+  for (int t = 0; t < ntri; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = tris[t][k], b = tris[t][(k + 1) % 3];
+      const int u = edges.at({b, a});
+      const int apex = tris[u][0] + tris[u][1] + tris[u][2] - a - b;
+      if (CGAL::coplanar(pts[a], pts[b], pts[tris[t][(k + 2) % 3]], pts[apex])) {
+        const int ra = find_root(parent, t), rb = find_root(parent, u);
+        if (ra != rb) parent[ra] = rb;
+      }
     }
-  }
 
-  // each merged region's boundary: halfedges whose opposite lies in another region,
-  // chained source -> target into one counter-clockwise loop
+  // each merged region's boundary: edges whose reverse lies in another region, chained
+  // source -> target into one counter-clockwise loop
   std::map<int, std::map<int, int>> next_of;    // region -> (source vertex -> target vertex)
-  for (auto h : mesh.halfedges()) {
-    if (mesh.is_border(h)) continue;
-    const int r = find_root(parent, int(mesh.face(h).idx()));
-    const int ro = find_root(parent, int(mesh.face(mesh.opposite(h)).idx()));
-    if (r == ro) continue;
-    next_of[r][int(mesh.source(h).idx())] = int(mesh.target(h).idx());
+  for (const auto &kv : edges) {
+    const int r = find_root(parent, kv.second);
+    if (r == find_root(parent, edges.at({kv.first.second, kv.first.first}))) continue;
+    next_of[r][kv.first.first] = kv.first.second;
   }
-
   std::vector<std::vector<int>> loops;
   for (auto &kv : next_of) {
-    auto &nxt = kv.second;
+    const auto &nxt = kv.second;
     std::vector<int> loop;
     const int start = nxt.begin()->first;
     int v = start;
@@ -79,36 +123,25 @@ Polyhedron convex_hull(const std::vector<Vec3> &input)
   }
 
   // a vertex collinear with its two loop neighbours is not a corner of the polytope
-  std::vector<int> corner(mesh.number_of_vertices(), 1);
+  // (and a vertex inside a merged face, possible for an input point on a face, is in no loop)
+  std::vector<int> corner(input.size(), 0);
+  for (const auto &loop : loops)
+    for (int v : loop) corner[v] = 1;
   for (const auto &loop : loops) {
-    const std::size_t n = loop.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const Point &a = mesh.point(Mesh::Vertex_index(loop[(k + n - 1) % n]));
-      const Point &b = mesh.point(Mesh::Vertex_index(loop[k]));
-      const Point &c = mesh.point(Mesh::Vertex_index(loop[(k + 1) % n]));
-      if (CGAL::collinear(a, b, c)) corner[loop[k]] = 0;
-    }
+    const std::size_t m = loop.size();
+    for (std::size_t k = 0; k < m; ++k)
+      if (CGAL::collinear(pts[loop[(k + m - 1) % m]], pts[loop[k]], pts[loop[(k + 1) % m]])) corner[loop[k]] = 0;
   }
 
-  // canonical output, independent of CGAL's internal order (which may use a random state):
-  // vertices in the order of the input points, each face starting at its lowest vertex,
-  // faces sorted
-  std::map<std::array<double, 3>, int> input_index;
-  for (int i = int(input.size()) - 1; i >= 0; --i) input_index[{input[i].x(), input[i].y(), input[i].z()}] = i;
-  std::vector<std::pair<int, int>> order;    // (input index, mesh vertex)
-  for (auto v : mesh.vertices()) {
-    if (!corner[v.idx()]) continue;
-    const Point &p = mesh.point(v);
-    order.emplace_back(input_index.at({p.x(), p.y(), p.z()}), int(v.idx()));
-  }
-  std::sort(order.begin(), order.end());
-
+  // canonical output: vertices in input order, each face starting at its lowest vertex,
+  // faces sorted (so every rank and every call builds the same description)
   Polyhedron out;
-  std::vector<int> index(mesh.number_of_vertices(), -1);
-  for (const auto &o : order) {
-    index[o.second] = int(out.vertices.size());
-    out.vertices.push_back(input[o.first]);
-  }
+  std::vector<int> index(input.size(), -1);
+  for (std::size_t i = 0; i < input.size(); ++i)
+    if (corner[i]) {
+      index[i] = int(out.vertices.size());
+      out.vertices.push_back(input[i]);
+    }
   for (const auto &loop : loops) {
     std::vector<int> face;
     for (int v : loop)

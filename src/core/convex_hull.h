@@ -6,7 +6,7 @@
 
 namespace bcm {
 
-// Convex hull by CGAL (exact predicates): coplanar hull triangles are merged into one polygon
+// Convex hull (incremental, with CGAL's exact predicates): coplanar hull triangles are merged into one polygon
 // and vertices in the middle of an edge are dropped, so a cube comes out with 6 square faces.
 // Vertex coordinates are copies of input points. Throws std::invalid_argument when the points
 // span no volume (fewer than 4, or all coplanar).

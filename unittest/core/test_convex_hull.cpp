@@ -46,6 +46,18 @@ TEST(ConvexHull, CubeCornersAndInteriorPoints)
   EXPECT_NEAR(mass_properties(h).volume, 8.0, 1e-12);
 }
 
+TEST(ConvexHull, NonExtremePointsFirst)
+{
+  // the first points (which seed the construction) lie on a face, on an edge and inside
+  std::vector<Vec3> pts = {Vec3(0.0, 0.0, 1.0), Vec3(1.0, 1.0, 0.0), Vec3(0.1, -0.2, 0.3), Vec3(0.0, 1.0, 0.2)};
+  for (const Vec3 &v : make_box(2, 2, 2).vertices) pts.push_back(v);
+  const Polyhedron h = convex_hull(pts);
+  EXPECT_EQ(h.vertices.size(), 8u);
+  EXPECT_EQ(h.faces.size(), 6u);
+  EXPECT_EQ(check_polyhedron(h), "");
+  EXPECT_NEAR(mass_properties(h).volume, 8.0, 1e-12);
+}
+
 TEST(ConvexHull, OctahedronFromItsVertices)
 {
   const Polyhedron h = convex_hull(make_octahedron(1.0).vertices);
