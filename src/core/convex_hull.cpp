@@ -94,6 +94,7 @@ Polyhedron convex_hull(const std::vector<Vec3> &input)
     for (int k = 0; k < 3; ++k) {
       const int a = tris[t][k], b = tris[t][(k + 1) % 3];
       const int u = edges.at({b, a});
+      if (u < t) continue;    // each shared edge once
       const int apex = tris[u][0] + tris[u][1] + tris[u][2] - a - b;
       if (CGAL::coplanar(pts[a], pts[b], pts[tris[t][(k + 2) % 3]], pts[apex])) {
         const int ra = find_root(parent, t), rb = find_root(parent, u);
