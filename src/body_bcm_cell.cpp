@@ -25,9 +25,9 @@ constexpr int MAXBODYLINES = 31;      // read_data's MAXBODY (32) minus the head
 constexpr int MAXLINECHARS = 240;     // read_data's MAXLINE (256) with room to spare
 constexpr double SHAPE_TOL = 1.0e-6;  // relative planarity/convexity/centroid tolerance
 
-// face count and face-vertex count of a convex polyhedron with nv vertices (Euler: F <= 2V-4,
-// and sum of face sizes = 2E <= 6V-12)
-int max_ints(int nv) { return 2 + (2 * nv - 4) + (6 * nv - 12); }
+// face count (twice: sizes and neighbours) and face-vertex count of a convex polyhedron with nv
+// vertices (Euler: F <= 2V-4, and sum of face sizes = 2E <= 6V-12)
+int max_ints(int nv) { return 2 + 2 * (2 * nv - 4) + (6 * nv - 12); }
 int max_doubles(int nv) { return 3 * nv + 2; }
 }    // namespace
 
@@ -81,13 +81,15 @@ int BodyBCMCell::unpack_border_body(AtomVecBody::Bonus *bonus, double *buf)
 }
 
 /* ----------------------------------------------------------------------
-   data-file layout of one cell (Bodies section), Ninteger = 2 + nf + sum(nfv), Ndouble = 3 nv:
-     integers: nv nf, the nf face sizes, then each face's vertex ids (1-based, CCW from outside)
+   data-file layout of one cell (Bodies section), Ndouble = 3 nv and
+   Ninteger = 2 + nf + sum(nfv) [+ nf]:
+     integers: nv nf, the nf face sizes, then each face's vertex ids (1-based, CCW from outside),
+               then optionally per face the atom ID of the cell sharing it (0: grain surface)
      doubles:  the nv vertices as lab-frame displacements from the atom position (the centroid)
 ------------------------------------------------------------------------- */
 
 void BodyBCMCell::unpack_shape(int ninteger, int ndouble, const int *ifile, const double *dfile,
-                               bcm::Polyhedron &shape, const char *where) const
+                               bcm::Polyhedron &shape, std::vector<int> &neighbor, const char *where) const
 {
   if (ninteger < 2) error->one(FLERR, "Cell shape {}: needs at least 2 integers (nv nf), got {}", where, ninteger);
   const int nv = ifile[0], nf = ifile[1];
@@ -100,9 +102,10 @@ void BodyBCMCell::unpack_shape(int ninteger, int ndouble, const int *ifile, cons
   if (ninteger < 2 + nf) error->one(FLERR, "Cell shape {}: {} integers cannot hold {} face sizes", where, ninteger, nf);
   int nfv_sum = 0;
   for (int f = 0; f < nf; f++) nfv_sum += ifile[2 + f];
-  if (ninteger != 2 + nf + nfv_sum)
-    error->one(FLERR, "Cell shape {}: Ninteger = {} but 2 + nf + sum of face sizes = {}", where, ninteger,
-               2 + nf + nfv_sum);
+  if (ninteger != 2 + nf + nfv_sum && ninteger != 2 + 2 * nf + nfv_sum)
+    error->one(FLERR,
+               "Cell shape {}: Ninteger = {} but 2 + nf + sum of face sizes = {} (or {} with the face neighbours)",
+               where, ninteger, 2 + nf + nfv_sum, 2 + 2 * nf + nfv_sum);
   if (ndouble != 3 * nv)
     error->one(FLERR, "Cell shape {}: Ndouble = {} but 3 * nv = {}", where, ndouble, 3 * nv);
 
@@ -120,6 +123,12 @@ void BodyBCMCell::unpack_shape(int ninteger, int ndouble, const int *ifile, cons
       shape.faces[f].push_back(id - 1);
     }
   }
+  neighbor.assign(nf, 0);
+  if (ninteger == 2 + 2 * nf + nfv_sum)
+    for (int f = 0; f < nf; f++) {
+      neighbor[f] = ifile[k++];
+      if (neighbor[f] < 0) error->one(FLERR, "Cell shape {}: face {} has neighbour ID {} < 0", where, f + 1, neighbor[f]);
+    }
 }
 
 void BodyBCMCell::data_body(int ibonus, int ninteger, int ndouble, int *ifile, double *dfile)
@@ -129,10 +138,11 @@ void BodyBCMCell::data_body(int ibonus, int ninteger, int ndouble, int *ifile, d
   const auto where = fmt::format("of atom {}", atom->tag[ilocal]);
 
   bcm::Polyhedron shape;
-  unpack_shape(ninteger, ndouble, ifile, dfile, shape, where.c_str());
+  std::vector<int> neighbor;
+  unpack_shape(ninteger, ndouble, ifile, dfile, shape, neighbor, where.c_str());
   const std::string bad = bcm::check_polyhedron(shape, SHAPE_TOL);
   if (!bad.empty()) error->one(FLERR, "Cell shape {} is invalid: {}", where, bad);
-  const std::string off = store_shape(ibonus, shape, atom->rmass[ilocal]);
+  const std::string off = store_shape(ibonus, shape, neighbor, atom->rmass[ilocal]);
   if (!off.empty()) error->one(FLERR, "Cell shape {} is invalid: {}", where, off);
 }
 
@@ -140,7 +150,8 @@ void BodyBCMCell::data_body(int ibonus, int ninteger, int ndouble, int *ifile, d
    mass properties from the shape and the atom's mass; the body frame is the principal frame
 ------------------------------------------------------------------------- */
 
-std::string BodyBCMCell::store_shape(int ibonus, const bcm::Polyhedron &rel, double mass)
+std::string BodyBCMCell::store_shape(int ibonus, const bcm::Polyhedron &rel, const std::vector<int> &neighbor,
+                                     double mass)
 {
   AtomVecBody::Bonus *bonus = &avec->bonus[ibonus];
   const bcm::MassProperties mp = bcm::mass_properties(rel);
@@ -158,7 +169,7 @@ std::string BodyBCMCell::store_shape(int ibonus, const bcm::Polyhedron &rel, dou
   const int nv = int(rel.vertices.size()), nf = int(rel.faces.size());
   int nfv_sum = 0;
   for (const auto &f : rel.faces) nfv_sum += int(f.size());
-  bonus->ninteger = 2 + nf + nfv_sum;
+  bonus->ninteger = 2 + 2 * nf + nfv_sum;
   bonus->ndouble = 3 * nv + 2;
   bonus->ivalue = icp->get(bonus->ninteger, bonus->iindex);
   bonus->dvalue = dcp->get(bonus->ndouble, bonus->dindex);
@@ -174,6 +185,7 @@ std::string BodyBCMCell::store_shape(int ibonus, const bcm::Polyhedron &rel, dou
     iv[2 + f] = int(rel.faces[f].size());
     for (int v : rel.faces[f]) iv[k++] = v;
   }
+  for (int f = 0; f < nf; f++) iv[k++] = neighbor[f];
   double *dv = bonus->dvalue;
   double r2 = 0.0;
   for (int v = 0; v < nv; v++) {
@@ -195,8 +207,12 @@ std::string BodyBCMCell::store_shape(int ibonus, const bcm::Polyhedron &rel, dou
   return "";
 }
 
-void BodyBCMCell::assign_shape(int ilocal, const bcm::Polyhedron &lab, double rho)
+void BodyBCMCell::assign_shape(int ilocal, const bcm::Polyhedron &lab, const std::vector<tagint> &neighbor,
+                               double rho)
 {
+  if (neighbor.size() != lab.faces.size())
+    error->one(FLERR, "Cell {}: {} face neighbours for {} faces", atom->tag[ilocal], neighbor.size(),
+               lab.faces.size());
   if (atom->body[ilocal] >= 0) error->one(FLERR, "Atom {} already has a cell shape", atom->tag[ilocal]);
   if (!(rho > 0.0)) error->one(FLERR, "Cell density {} is not positive", rho);
   const bcm::MassProperties mp = bcm::mass_properties(lab);
@@ -209,6 +225,10 @@ void BodyBCMCell::assign_shape(int ilocal, const bcm::Polyhedron &lab, double rh
   for (const auto &f : lab.faces) ifile.push_back(int(f.size()));
   for (const auto &f : lab.faces)
     for (int v : f) ifile.push_back(v + 1);
+  for (tagint t : neighbor) {
+    if (t < 0 || t > MAXSMALLINT) error->one(FLERR, "Cell face neighbour ID {} is out of range", t);
+    ifile.push_back(int(t));
+  }
   std::vector<double> dfile;
   for (const auto &v : lab.vertices)
     for (int d = 0; d < 3; d++) dfile.push_back(v[d] - mp.centroid[d]);
@@ -223,7 +243,7 @@ void BodyBCMCell::assign_shape(int ilocal, const bcm::Polyhedron &lab, double rh
 ------------------------------------------------------------------------- */
 
 namespace {
-std::vector<std::string> body_lines(const bcm::Polyhedron &rel)
+std::vector<std::string> body_lines(const bcm::Polyhedron &rel, const std::vector<int> &neighbor)
 {
   std::vector<std::string> lines;
   std::string line;
@@ -245,6 +265,9 @@ std::vector<std::string> body_lines(const bcm::Polyhedron &rel)
     for (int v : f) ids += (ids.empty() ? "" : " ") + std::to_string(v + 1);
     add(ids);
   }
+  std::string nbr;
+  for (int t : neighbor) nbr += (nbr.empty() ? "" : " ") + std::to_string(t);
+  add(nbr);
   flush();    // integers and doubles must not share a line
   for (const auto &v : rel.vertices) add(fmt::format("{} {} {}", v.x(), v.y(), v.z()));
   flush();
@@ -253,7 +276,7 @@ std::vector<std::string> body_lines(const bcm::Polyhedron &rel)
 
 int count_ints(const bcm::Polyhedron &p)
 {
-  int n = 2 + int(p.faces.size());
+  int n = 2 + 2 * int(p.faces.size());
   for (const auto &f : p.faces) n += int(f.size());
   return n;
 }
@@ -266,8 +289,9 @@ int BodyBCMCell::pack_data_body(tagint atomID, int ibonus, double *buf)
   const bcm::Polyhedron rel =
       bcm::transformed(body_shape(ibonus), bcm::Quat(quat[0], quat[1], quat[2], quat[3]), bcm::Vec3::Zero());
   const int nint = count_ints(rel), ndbl = 3 * int(rel.vertices.size());
+  const std::vector<int> neighbor = face_neighbors(ibonus);
   if (!buf) {
-    const int nlines = int(body_lines(rel).size());
+    const int nlines = int(body_lines(rel, neighbor).size());
     if (nlines > MAXBODYLINES)
       error->one(FLERR,
                  "Cell {} has too many vertices/faces for a data file ({} lines, read_data reads at most {} per "
@@ -284,6 +308,7 @@ int BodyBCMCell::pack_data_body(tagint atomID, int ibonus, double *buf)
   for (const auto &f : rel.faces) buf[m++] = ubuf(int(f.size())).d;
   for (const auto &f : rel.faces)
     for (int v : f) buf[m++] = ubuf(v).d;
+  for (int t : neighbor) buf[m++] = ubuf(t).d;
   for (const auto &v : rel.vertices)
     for (int d = 0; d < 3; d++) buf[m++] = v[d];
   return m;
@@ -302,18 +327,21 @@ int BodyBCMCell::write_data_body(FILE *fp, double *buf)
   for (int f = 0; f < nf; f++) rel.faces[f].resize((int) ubuf(buf[m++]).i);
   for (auto &f : rel.faces)
     for (int &v : f) v = (int) ubuf(buf[m++]).i;
+  std::vector<int> neighbor(nf);
+  for (int &t : neighbor) t = (int) ubuf(buf[m++]).i;
   rel.vertices.resize(nv);
   for (auto &v : rel.vertices)
     for (int d = 0; d < 3; d++) v[d] = buf[m++];
   utils::print(fp, "{} {} {}\n", id, nint, ndbl);
-  for (const auto &line : body_lines(rel)) utils::print(fp, "{}\n", line);
+  for (const auto &line : body_lines(rel, neighbor)) utils::print(fp, "{}\n", line);
   return m;
 }
 
 double BodyBCMCell::radius_body(int ninteger, int ndouble, int *ifile, double *dfile)
 {
   bcm::Polyhedron shape;
-  unpack_shape(ninteger, ndouble, ifile, dfile, shape, "in molecule file");
+  std::vector<int> neighbor;
+  unpack_shape(ninteger, ndouble, ifile, dfile, shape, neighbor, "in molecule file");
   return bcm::bounding_radius(shape, bcm::mass_properties(shape).centroid);
 }
 
@@ -399,4 +427,14 @@ double BodyBCMCell::volume(int ibonus) const
 {
   const AtomVecBody::Bonus *bonus = &avec->bonus[ibonus];
   return bonus->dvalue[3 * bonus->ivalue[0]];
+}
+
+std::vector<int> BodyBCMCell::face_neighbors(int ibonus) const
+{
+  const AtomVecBody::Bonus *bonus = &avec->bonus[ibonus];
+  const int *iv = bonus->ivalue;
+  const int nf = iv[1];
+  int k = 2 + nf;
+  for (int f = 0; f < nf; f++) k += iv[2 + f];
+  return std::vector<int>(iv + k, iv + k + nf);
 }

@@ -16,12 +16,14 @@ BodyStyle(bcm/cell,BodyBCMCell);
 #include "core/polyhedron.h"
 
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
 // One rigid convex polyhedral cell (a potential fragment of a grain).
 // Bonus storage of one cell:
-//   ivalue = {nv, nf, nfv[0..nf-1], vertex ids of face 0, face 1, ...}   (0-based, CCW from outside)
+//   ivalue = {nv, nf, nfv[0..nf-1], vertex ids of face 0, face 1, ... (0-based, CCW from outside),
+//             per face the atom ID of the cell across it (0: grain surface)}
 //   dvalue = {3*nv vertex coords in the principal body frame about the centroid, volume, radius}
 class BodyBCMCell : public Body {
  public:
@@ -45,17 +47,20 @@ class BodyBCMCell : public Body {
   bcm::Polyhedron body_shape(int ibonus) const;    // body frame, centroid at origin
   bcm::Polyhedron lab_shape(int ibonus) const;     // lab frame, at the atom's position
   double volume(int ibonus) const;
+  std::vector<int> face_neighbors(int ibonus) const;    // per face: atom ID across it, 0 if none
   // give atom ilocal (a body atom without a shape yet) the shape `lab` (lab frame) of density
-  // `rho`: sets x to the centroid, rmass, radius, quat and principal inertia
-  void assign_shape(int ilocal, const bcm::Polyhedron &lab, double rho);
+  // `rho` and per face the ID of the cell across it (0: none): sets x to the centroid, rmass,
+  // radius, quat and principal inertia
+  void assign_shape(int ilocal, const bcm::Polyhedron &lab, const std::vector<tagint> &neighbor, double rho);
 
  private:
   int nvmax;       // most vertices a cell may have (sizes the communication buffers)
   int *imflag;
   double **imdata;
-  std::string store_shape(int ibonus, const bcm::Polyhedron &lab_relative, double mass);
-  void unpack_shape(int ninteger, int ndouble, const int *ifile, const double *dfile,
-                    bcm::Polyhedron &shape, const char *where) const;
+  std::string store_shape(int ibonus, const bcm::Polyhedron &lab_relative, const std::vector<int> &neighbor,
+                          double mass);
+  void unpack_shape(int ninteger, int ndouble, const int *ifile, const double *dfile, bcm::Polyhedron &shape,
+                    std::vector<int> &neighbor, const char *where) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -1,0 +1,129 @@
+/* ----------------------------------------------------------------------
+   BCM package for LAMMPS: the 3D bonded-cell method.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#include "dump_bcm_vtk.h"
+
+#include "atom.h"
+#include "atom_vec_body.h"
+#include "body_bcm_cell.h"
+#include "comm.h"
+#include "error.h"
+#include "group.h"
+#include "update.h"
+
+#include <vector>
+
+using namespace LAMMPS_NS;
+
+DumpBCMVTK::DumpBCMVTK(LAMMPS *lmp, int narg, char **arg) : Dump(lmp, narg, arg), cells(nullptr)
+{
+  if (narg != 5) error->all(FLERR, "Illegal dump bcm/vtk command: expected dump ID group bcm/vtk N file");
+  sort_flag = 0;
+}
+
+void DumpBCMVTK::init_style()
+{
+  auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
+  cells = avec ? dynamic_cast<BodyBCMCell *>(avec->bptr) : nullptr;
+  if (!cells) error->all(FLERR, "Dump bcm/vtk requires atom_style hybrid body bcm/cell");
+}
+
+/* ----------------------------------------------------------------------
+   every rank packs its cells, rank 0 writes: per cell  id mol type nv nf  nfv... ids... nbr...  xyz...
+------------------------------------------------------------------------- */
+
+void DumpBCMVTK::write()
+{
+  std::vector<double> buf;
+
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
+    const bcm::Polyhedron p = cells->lab_shape(atom->body[i]);
+    const std::vector<int> nbr = cells->face_neighbors(atom->body[i]);
+    buf.push_back(double(atom->tag[i]));
+    buf.push_back(atom->molecule ? double(atom->molecule[i]) : 0.0);
+    buf.push_back(double(atom->type[i]));
+    buf.push_back(double(p.vertices.size()));
+    buf.push_back(double(p.faces.size()));
+    for (const auto &f : p.faces) buf.push_back(double(f.size()));
+    for (const auto &f : p.faces)
+      for (int v : f) buf.push_back(double(v));
+    for (int t : nbr) buf.push_back(double(t));
+    for (const auto &v : p.vertices)
+      for (int d = 0; d < 3; d++) buf.push_back(v[d]);
+  }
+  int n = int(buf.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<double> all;
+  if (comm->me == 0) {
+    for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+    all.resize(displs.back() + counts.back());
+  }
+  MPI_Gatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, world);
+  if (comm->me != 0) return;
+
+  // decode
+  struct Cell {
+    double id, mol, type;
+    std::vector<std::vector<int>> faces;
+    std::vector<int> nbr;
+    std::vector<double> xyz;
+  };
+  std::vector<Cell> list;
+  for (std::size_t m = 0; m < all.size();) {
+    Cell c;
+    c.id = all[m++], c.mol = all[m++], c.type = all[m++];
+    const int nv = int(all[m++]), nf = int(all[m++]);
+    c.faces.resize(nf);
+    for (auto &f : c.faces) f.resize(int(all[m++]));
+    for (auto &f : c.faces)
+      for (int &v : f) v = int(all[m++]);
+    c.nbr.resize(nf);
+    for (int &t : c.nbr) t = int(all[m++]);
+    c.xyz.assign(all.begin() + m, all.begin() + m + 3 * nv);
+    m += 3 * nv;
+    list.push_back(std::move(c));
+  }
+
+  std::string name = filename;
+  const auto star = name.find('*');
+  if (star != std::string::npos) name.replace(star, 1, std::to_string(update->ntimestep));
+  FILE *out = fopen(name.c_str(), "w");
+  if (!out) error->one(FLERR, "Cannot open dump bcm/vtk file {}: {}", name, utils::getsyserror());
+  std::size_t npoints = 0, npolys = 0, nints = 0;
+  for (const auto &c : list) {
+    npoints += c.xyz.size() / 3;
+    npolys += c.faces.size();
+    for (const auto &f : c.faces) nints += 1 + f.size();
+  }
+  utils::print(out, "# vtk DataFile Version 3.0\nBCM cells, timestep {}\nASCII\nDATASET POLYDATA\n", update->ntimestep);
+  utils::print(out, "POINTS {} double\n", npoints);
+  for (const auto &c : list)
+    for (std::size_t k = 0; k < c.xyz.size(); k += 3)
+      utils::print(out, "{} {} {}\n", c.xyz[k], c.xyz[k + 1], c.xyz[k + 2]);
+  utils::print(out, "POLYGONS {} {}\n", npolys, nints);
+  std::size_t offset = 0;
+  for (const auto &c : list) {
+    for (const auto &f : c.faces) {
+      std::string line = std::to_string(f.size());
+      for (int v : f) line += " " + std::to_string(offset + v);
+      utils::print(out, "{}\n", line);
+    }
+    offset += c.xyz.size() / 3;
+  }
+  // per polygon: the cell's atom ID, grain (molecule) ID, type, and the cell across the face
+  utils::print(out, "CELL_DATA {}\n", npolys);
+  const char *names[4] = {"id", "grain", "type", "neighbor"};
+  for (int field = 0; field < 4; field++) {
+    utils::print(out, "SCALARS {} int 1\nLOOKUP_TABLE default\n", names[field]);
+    for (const auto &c : list)
+      for (std::size_t f = 0; f < c.faces.size(); f++) {
+        const double v = field == 0 ? c.id : field == 1 ? c.mol : field == 2 ? c.type : double(c.nbr[f]);
+        utils::print(out, "{}\n", (long long) v);
+      }
+  }
+  fclose(out);
+}
