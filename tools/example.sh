@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set up, build and run the example: examples/cells on 2 MPI ranks; the outputs (data file,
-# restart, dumps, cells.png) land in examples/cells/.
+# Set up, build and run the examples on 2 MPI ranks; outputs land in each example's folder:
+#   examples/cells   read/write a data file of cells, cells.png
+#   examples/grains  create_grains: 1 grain and 20 grains as VTK files and PNG pictures
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 lmp=$("$top/tools/build.sh" | tail -n 1)
@@ -8,3 +9,9 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 cd "$top/examples/cells"
 mpirun -np 2 "$lmp" -in in.cells -log log.cells
 echo "example: outputs in $top/examples/cells (cells.png, cells.out.data, cells.restart, cells.dump)"
+cd "$top/examples/grains"
+mpirun -np 2 "$lmp" -in in.grains -log log.grains
+/usr/bin/python3 "$top/tools/bcm_render.py" grain1.vtk grain1_exploded.png --explode 0.6 \
+  --title "one grain, 10 cells (exploded view)"
+/usr/bin/python3 "$top/tools/bcm_render.py" grains20.vtk grains20.png --title "20 grains of 10 cells"
+echo "example: outputs in $top/examples/grains (grain1.vtk, grains20.vtk, grains20.data, *.png)"

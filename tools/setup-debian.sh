@@ -2,7 +2,8 @@
 # Install the Debian packages BCM builds and runs with (idempotent; root or sudo).
 set -euo pipefail
 pkgs=(g++ cmake ninja-build ccache make xz-utils pkg-config libopenmpi-dev openmpi-bin libeigen3-dev
-      libcgal-dev libgmp-dev libmpfr-dev googletest libyaml-dev libpng-dev libjpeg-dev python3)
+      libcgal-dev libgmp-dev libmpfr-dev googletest libyaml-dev libpng-dev libjpeg-dev python3
+      python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p"); done
 [ ${#missing[@]} -eq 0 ] && exit 0

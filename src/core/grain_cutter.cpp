@@ -39,6 +39,7 @@ bool lloyd(const Polyhedron &grain, int n, double ell, const CutOptions &o, Rng 
     }
     if (move < o.lloyd_tolerance * ell) break;
   }
+  iterations = std::min(iterations, o.lloyd_max_iterations);
   t = voronoi_cells(grain, seeds);
   return t.error.empty();
 }

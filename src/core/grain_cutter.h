@@ -18,7 +18,7 @@ namespace bcm {
 struct CutOptions {
   int cells = 10;                    // n_cl
   double disorder = 0.25;            // lambda in [0, 1]
-  int lloyd_max_iterations = 100;
+  int lloyd_max_iterations = 40;
   double lloyd_tolerance = 1.0e-3;   // largest seed move, relative to l = (V/n_cl)^(1/3)
   double min_cell_volume = 1.0e-3;   // relative to the grain volume (physics.md §2.2 step 5)
   double min_face_area = 1.0e-6;     // relative to l^2

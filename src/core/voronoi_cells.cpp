@@ -101,8 +101,12 @@ class Cutter {
         const double da = (seeds_[a] - seeds_[i]).squaredNorm(), db = (seeds_[b] - seeds_[i]).squaredNorm();
         return da < db || (da == db && a < b);
       });
+      double reach = cell_reach(cell, i);
       for (int j : order) {
+        // a cell within half the seed distance of its seed is not cut by that bisector
+        if (reach < 0.5 * (seeds_[j] - seeds_[i]).norm() - 2.0 * threshold_) continue;
         const std::string bad = clip(cell, i, j);
+        reach = cell_reach(cell, i);
         if (!bad.empty()) return fail(bad);
       }
       t.cells.push_back(to_cell(cell));
@@ -141,6 +145,14 @@ class Cutter {
 
   // the plane through a vertex of name {s0 < s1 < s2 < s3} for its site k (s0 is a seed)
   Plane plane_of(int s0, int sk) const { return sk < n_ ? bisector(s0, sk) : face_planes_[sk - n_]; }
+
+  // how far the cell reaches from its seed
+  double cell_reach(const WorkCell &cell, int i) const
+  {
+    double r2 = 0.0;
+    for (const auto &v : cell.verts) r2 = std::max(r2, (vertices_[v.id] - seeds_[i]).squaredNorm());
+    return std::sqrt(r2);
+  }
 
   WorkCell start_cell(int i) const
   {
@@ -222,13 +234,14 @@ class Cutter {
 
     std::vector<LocalFace> faces;
     std::vector<std::pair<int, int>> cap_edges;    // cap runs from where a face re-enters to where it left
-    for (const LocalFace &f : cell.faces) {
+    faces.reserve(cell.faces.size() + 1);
+    for (LocalFace &f : cell.faces) {
       const int m = int(f.v.size());
       int fout = 0;
       for (int v : f.v) fout += out[v];
       if (fout == m) continue;
       if (fout == 0) {
-        faces.push_back(f);
+        faces.push_back(std::move(f));
         continue;
       }
       LocalFace g{f.site, {}};
