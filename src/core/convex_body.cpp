@@ -1,0 +1,39 @@
+/* BCM core: a convex cell placed in the world. */
+#include "core/convex_body.h"
+
+#include <algorithm>
+#include <array>
+
+namespace bcm {
+
+ConvexBody convex_body(const Polyhedron &p, const Vec3 &center)
+{
+  ConvexBody c;
+  c.vertices = p.vertices;
+  c.faces = p.faces;
+  c.center = center;
+  c.radius = bounding_radius(p, center);
+  const int nf = int(p.faces.size());
+  c.normal.resize(nf);
+  c.offset.resize(nf);
+  // directed edges sorted by (min, max) vertex: each undirected edge appears twice, once per face
+  std::vector<std::array<int, 4>> half;    // lo, hi, face, 1 if it runs lo->hi
+  for (int f = 0; f < nf; ++f) {
+    c.normal[f] = face_normal(p, f);
+    c.offset[f] = c.normal[f].dot(face_center(p, f));
+    const auto &fv = p.faces[f];
+    for (std::size_t k = 0; k < fv.size(); ++k) {
+      const int a = fv[k], b = fv[(k + 1) % fv.size()];
+      half.push_back({std::min(a, b), std::max(a, b), f, a < b ? 1 : 0});
+    }
+  }
+  std::sort(half.begin(), half.end());
+  for (std::size_t k = 0; k + 1 < half.size(); k += 2) {
+    const auto &h0 = half[k], &h1 = half[k + 1];
+    const auto &fwd = h0[3] ? h0 : h1, &bwd = h0[3] ? h1 : h0;
+    c.edges.push_back({fwd[0], fwd[1], fwd[2], bwd[2]});
+  }
+  return c;
+}
+
+}    // namespace bcm

@@ -1,0 +1,29 @@
+/* BCM core: a convex cell placed in the world, with what contact detection needs: face planes
+   and edges with their two faces (for the Gauss-map test of edge pairs, algorithms.md §1.4). */
+#ifndef BCM_CORE_CONVEX_BODY_H
+#define BCM_CORE_CONVEX_BODY_H
+
+#include "core/polyhedron.h"
+
+namespace bcm {
+
+struct ConvexBody {
+  struct Edge {
+    int a, b;      // vertices
+    int fa, fb;    // the face where the edge runs a->b, the face where it runs b->a
+  };
+  std::vector<Vec3> vertices;
+  std::vector<std::vector<int>> faces;
+  std::vector<Vec3> normal;      // outward unit normal per face
+  std::vector<double> offset;    // plane: normal . x = offset
+  std::vector<Edge> edges;
+  Vec3 center = Vec3::Zero();    // centroid (a point inside)
+  double radius = 0.0;           // bounding radius about center
+};
+
+// `shape` in the world frame; `center` a point inside it (the cell's centroid)
+ConvexBody convex_body(const Polyhedron &shape, const Vec3 &center);
+
+}    // namespace bcm
+
+#endif

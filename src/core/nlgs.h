@@ -1,0 +1,61 @@
+/* BCM core: nonlinear Gauss-Seidel over contact points (physics.md §4.2), matrix-free: each
+   point reads the current velocities of its two bodies, solves its one-contact law with its own
+   3x3 Delassus block, and applies the impulse change to both bodies at once. */
+#ifndef BCM_CORE_NLGS_H
+#define BCM_CORE_NLGS_H
+
+#include "core/local_solver.h"
+
+#include <vector>
+
+namespace bcm {
+
+struct SolverBody {
+  Vec3 v = Vec3::Zero(), w = Vec3::Zero();    // current velocity iterate
+  Mat3 inv_mass = Mat3::Zero();               // 1/m I for a cell, (1/M) e e^T for a wall on axis e
+  Mat3 inv_inertia = Mat3::Zero();            // world frame
+  Vec3 dp = Vec3::Zero(), dl = Vec3::Zero();  // impulse and angular impulse applied in this sweep
+};
+
+struct SolverContact {
+  int a, b;                 // bodies; the normal points from a to b
+  Mat3 frame;               // rows t, s, n
+  Vec3 ra, rb;              // lever arms from the bodies' centres of mass
+  Mat3 W;                   // Delassus block
+  double mu;                // Coulomb friction
+  double shift;             // max(0, g)/h added to U_n: the gap closes at most within the step (IQS)
+  Vec3 r = Vec3::Zero();    // impulse on b, local (t, s, n)
+  ContactStatus status = ContactStatus::open;
+};
+
+// LMGC90's 'Quad' convergence measures (physics.md §4.2), summed over one sweep's updates
+struct QuadSums {
+  double n = 0, wr2 = 0, du2 = 0, du2r2 = 0, wrr = 0, dur = 0;
+  void add(const QuadSums &o)
+  {
+    n += o.n, wr2 += o.wr2, du2 += o.du2, du2r2 += o.du2r2, wrr += o.wrr, dur += o.dur;
+  }
+};
+
+// the three LMGC90 ratios (each < 1 when converged at tolerance tol); the largest times tol
+// is the residual reported
+struct QuadNorm {
+  double quad_dv = 0, quad_dvr = 0, mean_dvor = 0;
+  bool converged = true;
+  double residual(double tol) const { return tol * std::max({quad_dv, quad_dvr, std::fabs(mean_dvor)}); }
+};
+QuadNorm quad_norm(const QuadSums &s, double tol);
+
+// relative velocity of b with respect to a at the contact, local coordinates
+Vec3 relative_velocity(const SolverContact &c, const std::vector<SolverBody> &bodies);
+
+// apply impulse change dr (local) of contact c to its two bodies
+void apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies);
+
+// one sweep over contacts in `order`; returns the Quad sums of its updates
+QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &order, std::vector<SolverBody> &bodies,
+               double relax);
+
+}    // namespace bcm
+
+#endif

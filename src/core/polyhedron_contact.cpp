@@ -1,0 +1,219 @@
+/* BCM core: convex cell contacts by separating axes and face clipping. */
+#include "core/polyhedron_contact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace bcm {
+namespace {
+
+constexpr double BIG = std::numeric_limits<double>::max();
+
+// separation of b from face f of a: min over b's vertices of the signed distance to f's plane
+double face_separation(const ConvexBody &a, int f, const ConvexBody &b)
+{
+  double s = BIG;
+  const Vec3 &n = a.normal[f];
+  for (const Vec3 &v : b.vertices) s = std::min(s, n.dot(v));
+  return s - a.offset[f];
+}
+
+struct FaceQuery {
+  double sep = -BIG;
+  int face = -1;
+};
+
+FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert)
+{
+  FaceQuery q;
+  for (int f = 0; f < int(a.faces.size()); ++f) {
+    const double s = face_separation(a, f, b);
+    if (s > q.sep) q.sep = s, q.face = f;
+    if (s > alert) break;    // a separating axis: no contact
+  }
+  return q;
+}
+
+struct EdgeQuery {
+  double sep = -BIG;
+  int ea = -1, eb = -1;
+  Vec3 axis = Vec3::Zero();
+};
+
+// edge pairs whose Gauss-map arcs cross, i.e. that form a face of the Minkowski difference
+// (Gregorius' test): the only edge axes that can be the axis of least penetration
+EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
+{
+  EdgeQuery q;
+  for (int i = 0; i < int(a.edges.size()); ++i) {
+    const auto &ea = a.edges[i];
+    const Vec3 &na1 = a.normal[ea.fa], &na2 = a.normal[ea.fb];
+    const Vec3 da = a.vertices[ea.b] - a.vertices[ea.a];
+    const Vec3 pa = a.vertices[ea.a];
+    for (int j = 0; j < int(b.edges.size()); ++j) {
+      const auto &eb = b.edges[j];
+      const Vec3 nb1 = -b.normal[eb.fa], nb2 = -b.normal[eb.fb];
+      const Vec3 db = b.vertices[eb.b] - b.vertices[eb.a];
+      // arcs (na1, na2) and (nb1, nb2) on the unit sphere; da is along na1 x na2 up to sign
+      const Vec3 axa = na1.cross(na2), axb = nb1.cross(nb2);
+      const double cba = nb1.dot(axa), dba = nb2.dot(axa), adc = na1.dot(axb), bdc = na2.dot(axb);
+      if (!(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0)) continue;
+      Vec3 axis = da.cross(db);
+      const double len = axis.norm();
+      if (len < 1e-12 * da.norm() * db.norm()) continue;    // parallel edges: a face axis covers them
+      axis /= len;
+      if (axis.dot(pa - a.center) < 0.0) axis = -axis;
+      const double s = axis.dot(b.vertices[eb.a] - pa);
+      if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
+      if (s > alert) return q;
+    }
+  }
+  return q;
+}
+
+// closest points of two segments p1 + s d1 and p2 + t d2, s, t in [0, 1]
+void closest_points(const Vec3 &p1, const Vec3 &d1, const Vec3 &p2, const Vec3 &d2, Vec3 &c1, Vec3 &c2)
+{
+  const Vec3 r = p1 - p2;
+  const double a = d1.dot(d1), e = d2.dot(d2), f = d2.dot(r), c = d1.dot(r), bb = d1.dot(d2);
+  const double den = a * e - bb * bb;
+  double s = den > 1e-300 ? std::clamp((bb * f - c * e) / den, 0.0, 1.0) : 0.0;
+  double t = (bb * s + f) / e;
+  if (t < 0.0) t = 0.0, s = std::clamp(-c / a, 0.0, 1.0);
+  else if (t > 1.0) t = 1.0, s = std::clamp((bb - c) / a, 0.0, 1.0);
+  c1 = p1 + s * d1;
+  c2 = p2 + t * d2;
+}
+
+// clip polygon `poly` by the half-space m . x <= c (Sutherland-Hodgman)
+void clip(std::vector<Vec3> &poly, const Vec3 &m, double c, std::vector<Vec3> &tmp)
+{
+  tmp.clear();
+  const std::size_t n = poly.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 &p = poly[k], &q = poly[(k + 1) % n];
+    const double dp = m.dot(p) - c, dq = m.dot(q) - c;
+    if (dp <= 0.0) tmp.push_back(p);
+    if ((dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0)) tmp.push_back(p + (dp / (dp - dq)) * (q - p));
+  }
+  poly.swap(tmp);
+}
+
+}    // namespace
+
+int reduce_to_four(ContactPoint *p, int n, const Vec3 &normal)
+{
+  if (n <= 4) return n;
+  int keep[4];
+  keep[0] = 0;    // deepest
+  for (int i = 1; i < n; ++i)
+    if (p[i].gap < p[keep[0]].gap) keep[0] = i;
+  double best = -1.0;
+  keep[1] = -1;    // farthest from it
+  for (int i = 0; i < n; ++i) {
+    const double d = (p[i].x - p[keep[0]].x).squaredNorm();
+    if (i != keep[0] && d > best) best = d, keep[1] = i;
+  }
+  best = -1.0;
+  keep[2] = -1;    // largest triangle
+  for (int i = 0; i < n; ++i) {
+    if (i == keep[0] || i == keep[1]) continue;
+    const double a = std::fabs((p[keep[1]].x - p[keep[0]].x).cross(p[i].x - p[keep[0]].x).dot(normal));
+    if (a > best) best = a, keep[2] = i;
+  }
+  best = -1.0;
+  keep[3] = -1;    // largest added area
+  for (int i = 0; i < n; ++i) {
+    if (i == keep[0] || i == keep[1] || i == keep[2]) continue;
+    double a = 0.0;
+    for (int k = 0; k < 3; ++k)
+      a += std::fabs((p[keep[k]].x - p[i].x).cross(p[keep[(k + 1) % 3]].x - p[i].x).dot(normal));
+    if (a > best) best = a, keep[3] = i;
+  }
+  ContactPoint out[4];
+  for (int k = 0; k < 4; ++k) out[k] = p[keep[k]];
+  for (int k = 0; k < 4; ++k) p[k] = out[k];
+  return 4;
+}
+
+bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m)
+{
+  m.npoints = 0;
+  if ((b.center - a.center).norm() > a.radius + b.radius + alert) return false;
+  const FaceQuery fa = best_face(a, b, alert);
+  if (fa.sep > alert) return false;
+  const FaceQuery fb = best_face(b, a, alert);
+  if (fb.sep > alert) return false;
+  const EdgeQuery ee = best_edges(a, b, alert);
+  if (ee.sep > alert) return false;
+
+  const double size = a.radius + b.radius;
+  const double sface = std::max(fa.sep, fb.sep);
+  // a face axis unless an edge pair separates clearly more: face contacts give stable manifolds
+  if (ee.ea >= 0 && ee.sep > sface + 1e-4 * size + 0.05 * std::fabs(sface)) {
+    const auto &ea = a.edges[ee.ea], &eb = b.edges[ee.eb];
+    Vec3 ca, cb;
+    closest_points(a.vertices[ea.a], a.vertices[ea.b] - a.vertices[ea.a], b.vertices[eb.a],
+                   b.vertices[eb.b] - b.vertices[eb.a], ca, cb);
+    m.normal = ee.axis;
+    m.kind = ContactManifold::EDGE_EDGE;
+    m.points[0] = {0.5 * (ca + cb), ee.sep};
+    m.npoints = 1;
+    return true;
+  }
+
+  // reference face: A's unless B's separates clearly more (a bias keeps the choice stable)
+  const bool ref_a = fa.sep >= fb.sep - 1e-4 * size;
+  const ConvexBody &ref = ref_a ? a : b, &inc = ref_a ? b : a;
+  const int rf = ref_a ? fa.face : fb.face;
+  const Vec3 nr = ref.normal[rf];
+  int incf = 0;
+  double most = BIG;
+  for (int f = 0; f < int(inc.faces.size()); ++f) {
+    const double d = inc.normal[f].dot(nr);
+    if (d < most) most = d, incf = f;
+  }
+  thread_local std::vector<Vec3> poly, tmp;
+  poly.clear();
+  for (int v : inc.faces[incf]) poly.push_back(inc.vertices[v]);
+  const auto &rv = ref.faces[rf];
+  for (std::size_t k = 0; k < rv.size() && !poly.empty(); ++k) {
+    const Vec3 &p = ref.vertices[rv[k]], &q = ref.vertices[rv[(k + 1) % rv.size()]];
+    const Vec3 side = (q - p).cross(nr);
+    clip(poly, side, side.dot(p), tmp);
+  }
+  thread_local std::vector<ContactPoint> pts;
+  pts.clear();
+  for (const Vec3 &p : poly) {
+    const double g = nr.dot(p) - ref.offset[rf];
+    if (g <= alert) pts.push_back({p - 0.5 * g * nr, g});
+  }
+  if (pts.empty()) return false;
+  m.normal = ref_a ? nr : Vec3(-nr);
+  m.kind = ref_a ? ContactManifold::FACE_A : ContactManifold::FACE_B;
+  m.npoints = reduce_to_four(pts.data(), int(pts.size()), nr);
+  for (int k = 0; k < m.npoints; ++k) m.points[k] = pts[k];
+  return true;
+}
+
+bool plane_contact(const Vec3 &normal, double offset, const ConvexBody &b, double alert, ContactManifold &m)
+{
+  m.npoints = 0;
+  if (normal.dot(b.center) - offset > b.radius + alert) return false;
+  thread_local std::vector<ContactPoint> pts;
+  pts.clear();
+  for (const Vec3 &v : b.vertices) {
+    const double g = normal.dot(v) - offset;
+    if (g <= alert) pts.push_back({v - 0.5 * g * normal, g});
+  }
+  if (pts.empty()) return false;
+  m.normal = normal;
+  m.kind = ContactManifold::PLANE;
+  m.npoints = reduce_to_four(pts.data(), int(pts.size()), normal);
+  for (int k = 0; k < m.npoints; ++k) m.points[k] = pts[k];
+  return true;
+}
+
+}    // namespace bcm

@@ -1,0 +1,35 @@
+/* BCM core: contact points between two convex cells, and between a cell and a plane
+   (algorithms.md §1.4): separating axes (face normals of both, edge pairs that form a face of
+   the Minkowski difference), then clipping of the incident face by the reference face. At most
+   4 points, each with its own gap along the contact normal. */
+#ifndef BCM_CORE_POLYHEDRON_CONTACT_H
+#define BCM_CORE_POLYHEDRON_CONTACT_H
+
+#include "core/convex_body.h"
+
+namespace bcm {
+
+struct ContactPoint {
+  Vec3 x;        // midway between the two surfaces
+  double gap;    // > 0 apart, < 0 interpenetrating, along the normal
+};
+
+struct ContactManifold {
+  Vec3 normal = Vec3::Zero();        // unit, from A to B
+  int npoints = 0;
+  ContactPoint points[4];
+  enum Kind { FACE_A, FACE_B, EDGE_EDGE, PLANE } kind = FACE_A;
+};
+
+// Points of A and B closer than `alert` (a distance); false when none.
+bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m);
+
+// Cell b against the plane {x : normal . x = offset} whose normal points toward the cell.
+bool plane_contact(const Vec3 &normal, double offset, const ConvexBody &b, double alert, ContactManifold &m);
+
+// Keep at most 4 of n points (the deepest, then those spanning the largest area); in place.
+int reduce_to_four(ContactPoint *p, int n, const Vec3 &normal);
+
+}    // namespace bcm
+
+#endif

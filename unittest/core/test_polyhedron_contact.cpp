@@ -1,0 +1,120 @@
+// Contact detection between convex cells: face-face, vertex-face and edge-edge configurations
+// with known answers, and planes.
+#include "core/convex_body.h"
+#include "core/mass_properties.h"
+#include "core/polyhedron_contact.h"
+#include "core/primitives.h"
+#include "core/random.h"
+
+#include <gtest/gtest.h>
+
+using namespace bcm;
+
+namespace {
+ConvexBody place(const Polyhedron &p, const Quat &q, const Vec3 &x)
+{
+  return convex_body(transformed(p, q, x), x);
+}
+}    // namespace
+
+TEST(PolyhedronContact, CubeOnLargerCubeGivesFourPointsWithTheGap)
+{
+  const ConvexBody a = place(make_box(2, 2, 2), Quat::Identity(), Vec3(0, 0, 0));
+  const ConvexBody b = place(make_box(1, 1, 1), Quat::Identity(), Vec3(0.2, -0.1, 1.5 + 0.01));
+  ContactManifold m;
+  ASSERT_TRUE(collide(a, b, 0.05, m));
+  EXPECT_EQ(m.npoints, 4);
+  EXPECT_NEAR((m.normal - Vec3::UnitZ()).norm(), 0.0, 1e-15);
+  for (int k = 0; k < m.npoints; ++k) {
+    EXPECT_NEAR(m.points[k].gap, 0.01, 1e-14);
+    EXPECT_NEAR(m.points[k].x.z(), 1.005, 1e-14);
+    EXPECT_NEAR(std::fabs(m.points[k].x.x() - 0.2), 0.5, 1e-14);
+  }
+  // out of the alert distance: nothing
+  EXPECT_FALSE(collide(a, b, 0.005, m));
+  // the other way round: normal reversed
+  ASSERT_TRUE(collide(b, a, 0.05, m));
+  EXPECT_NEAR((m.normal + Vec3::UnitZ()).norm(), 0.0, 1e-15);
+}
+
+TEST(PolyhedronContact, TiltedFaceGivesPointsWithTheirOwnGaps)
+{
+  // unit cube rotated by a small angle about y, resting on one edge over a large cube
+  const double ang = 0.02;
+  const Quat q(Eigen::AngleAxisd(ang, Vec3::UnitY()));
+  const ConvexBody a = place(make_box(4, 4, 2), Quat::Identity(), Vec3(0, 0, 0));
+  const double h = 0.5 * (std::cos(ang) + std::sin(ang));    // lowest vertex at z = 1
+  const ConvexBody b = place(make_box(1, 1, 1), q, Vec3(0, 0, 1.0 + h));
+  ContactManifold m;
+  ASSERT_TRUE(collide(a, b, 0.1, m));
+  EXPECT_EQ(m.npoints, 4);
+  double gmin = 1e9, gmax = -1e9;
+  for (int k = 0; k < m.npoints; ++k) gmin = std::min(gmin, m.points[k].gap), gmax = std::max(gmax, m.points[k].gap);
+  EXPECT_NEAR(gmin, 0.0, 1e-14);
+  EXPECT_NEAR(gmax, std::sin(ang), 1e-14);
+}
+
+TEST(PolyhedronContact, VertexIntoFace)
+{
+  // an octahedron's vertex pushed 0.01 into a cube's top face
+  const ConvexBody a = place(make_box(2, 2, 2), Quat::Identity(), Vec3(0, 0, 0));
+  const ConvexBody b = place(make_octahedron(0.5), Quat::Identity(), Vec3(0.1, 0.2, 1.49));
+  ContactManifold m;
+  ASSERT_TRUE(collide(a, b, 0.02, m));
+  ASSERT_EQ(m.npoints, 1);
+  EXPECT_NEAR(m.points[0].gap, -0.01, 1e-14);
+  EXPECT_NEAR((m.points[0].x - Vec3(0.1, 0.2, 0.995)).norm(), 0.0, 1e-14);
+}
+
+TEST(PolyhedronContact, CrossedEdges)
+{
+  // two boxes whose edges cross at right angles, 0.02 apart
+  const Quat qa(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitX()));
+  const Quat qb(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitY()));
+  const double r = std::sqrt(0.5);    // half diagonal of a unit square
+  const ConvexBody a = place(make_box(3, 1, 1), qa, Vec3(0, 0, 0));
+  const ConvexBody b = place(make_box(1, 3, 1), qb, Vec3(0, 0, 2 * r + 0.02));
+  ContactManifold m;
+  ASSERT_TRUE(collide(a, b, 0.05, m));
+  ASSERT_EQ(m.npoints, 1);
+  EXPECT_EQ(m.kind, ContactManifold::EDGE_EDGE);
+  EXPECT_NEAR(m.points[0].gap, 0.02, 1e-12);
+  EXPECT_NEAR((m.normal - Vec3::UnitZ()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((m.points[0].x - Vec3(0, 0, r + 0.01)).norm(), 0.0, 1e-12);
+}
+
+TEST(PolyhedronContact, RandomPairsAgreeWithTheSupportFunction)
+{
+  // a point's gap is never below the separation of the two bodies along the contact normal,
+  // and the deepest point attains it (up to clipping at the reference face's rim)
+  Rng rng(3);
+  int found = 0, attained = 0;
+  for (int t = 0; t < 2000; ++t) {
+    std::vector<Vec3> pts;
+    const Polyhedron pa = make_octahedron(0.5), pb = make_box(0.6, 0.7, 0.8);
+    const ConvexBody a = place(pa, random_rotation(rng), Vec3::Zero());
+    const ConvexBody b = place(pb, random_rotation(rng), uniform(rng, 0.6, 1.2) * unit_vector(rng));
+    ContactManifold m;
+    if (!collide(a, b, 0.1, m)) continue;
+    ++found;
+    double ha = -1e9, hb = 1e9;
+    for (const Vec3 &v : a.vertices) ha = std::max(ha, m.normal.dot(v));
+    for (const Vec3 &v : b.vertices) hb = std::min(hb, m.normal.dot(v));
+    double gmin = 1e9;
+    for (int k = 0; k < m.npoints; ++k) gmin = std::min(gmin, m.points[k].gap);
+    EXPECT_GE(gmin, hb - ha - 1e-12) << "trial " << t;
+    attained += std::fabs(gmin - (hb - ha)) < 1e-12;
+  }
+  EXPECT_GT(found, 300);
+  EXPECT_GT(attained, 0.9 * found);
+}
+
+TEST(PolyhedronContact, PlaneTakesTheLowestFaceAsFourPoints)
+{
+  const ConvexBody b = place(make_box(1, 1, 1), Quat::Identity(), Vec3(0, 0, 0.5 + 1e-3));
+  ContactManifold m;
+  ASSERT_TRUE(plane_contact(Vec3::UnitZ(), 0.0, b, 0.01, m));
+  EXPECT_EQ(m.npoints, 4);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(m.points[k].gap, 1e-3, 1e-15);
+  EXPECT_FALSE(plane_contact(Vec3::UnitZ(), 0.0, b, 1e-4, m));
+}
