@@ -46,6 +46,11 @@ bool refine(const Mat3 &W, const Vec3 &b, double mu, double lo, double hi, Slide
 
 ContactStatus signorini_coulomb(const Mat3 &W, const Vec3 &b, double mu, Vec3 &r)
 {
+  return signorini_coulomb(W, W.inverse(), b, mu, r);
+}
+
+ContactStatus signorini_coulomb(const Mat3 &W, const Mat3 &Winv, const Vec3 &b, double mu, Vec3 &r)
+{
   // open: the contact separates without any impulse
   if (b.z() >= 0.0) {
     r.setZero();
@@ -56,7 +61,7 @@ ContactStatus signorini_coulomb(const Mat3 &W, const Vec3 &b, double mu, Vec3 &r
     return ContactStatus::slide;
   }
   // stick: U = 0
-  const Vec3 rs = -W.ldlt().solve(b);
+  const Vec3 rs = -(Winv * b);
   if (rs.z() > 0.0 && std::hypot(rs.x(), rs.y()) <= mu * rs.z()) {
     r = rs;
     return ContactStatus::stick;

@@ -16,6 +16,9 @@ enum class ContactStatus { open, stick, slide };
 // 1D root search on the direction of r_t on the cone (no box approximation of the cone).
 ContactStatus signorini_coulomb(const Mat3 &W, const Vec3 &b, double mu, Vec3 &r);
 
+// the same with W's inverse given (it is fixed over a time step)
+ContactStatus signorini_coulomb(const Mat3 &W, const Mat3 &Winv, const Vec3 &b, double mu, Vec3 &r);
+
 }    // namespace bcm
 
 #endif

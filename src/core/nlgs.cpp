@@ -36,7 +36,7 @@ QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &ord
     Vec3 b = relative_velocity(c, bodies) - c.W * c.r;
     b.z() += c.shift;
     Vec3 r;
-    c.status = signorini_coulomb(c.W, b, c.mu, r);
+    c.status = signorini_coulomb(c.W, c.Winv, b, c.mu, r);
     if (relax != 1.0) r = relax * r + (1.0 - relax) * c.r;
     const Vec3 dr = r - c.r;
     if (r.squaredNorm() > 0.0 || c.r.squaredNorm() > 0.0) {

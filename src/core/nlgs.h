@@ -21,7 +21,7 @@ struct SolverContact {
   int a, b;                 // bodies; the normal points from a to b
   Mat3 frame;               // rows t, s, n
   Vec3 ra, rb;              // lever arms from the bodies' centres of mass
-  Mat3 W;                   // Delassus block
+  Mat3 W, Winv;             // Delassus block and its inverse
   double mu;                // Coulomb friction
   double shift;             // max(0, g)/h added to U_n: the gap closes at most within the step (IQS)
   Vec3 r = Vec3::Zero();    // impulse on b, local (t, s, n)

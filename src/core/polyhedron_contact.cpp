@@ -64,7 +64,7 @@ EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
       const double len = axis.norm();
       if (len < 1e-12 * da.norm() * db.norm()) continue;    // parallel edges: a face axis covers them
       axis /= len;
-      if (axis.dot(pa - a.center) < 0.0) axis = -axis;
+      if (axis.dot(na1 + na2) < 0.0) axis = -axis;    // into the edge's normal cone: out of A
       const double s = axis.dot(b.vertices[eb.a] - pa);
       if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
       if (s > alert) return q;
@@ -189,6 +189,18 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   for (const Vec3 &p : poly) {
     const double g = nr.dot(p) - ref.offset[rf];
     if (g <= alert) pts.push_back({p - 0.5 * g * nr, g});
+  }
+  // the incident body's deepest vertex may lie beyond the reference face's rim (a vertex or
+  // edge about to hit the face's edge): it must not be missed, or the contact would start late.
+  // It enters with the face's separation, a lower bound of its true gap: conservative.
+  const double sref = ref_a ? fa.sep : fb.sep;
+  double gmin = BIG;
+  for (const auto &p : pts) gmin = std::min(gmin, p.gap);
+  if (gmin > sref + 1e-9 * size && sref <= alert) {
+    int deepest = 0;
+    for (int v = 1; v < int(inc.vertices.size()); ++v)
+      if (nr.dot(inc.vertices[v]) < nr.dot(inc.vertices[deepest])) deepest = v;
+    pts.push_back({inc.vertices[deepest] - 0.5 * sref * nr, sref});
   }
   if (pts.empty()) return false;
   m.normal = ref_a ? nr : Vec3(-nr);

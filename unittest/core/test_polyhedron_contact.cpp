@@ -1,6 +1,7 @@
 // Contact detection between convex cells: face-face, vertex-face and edge-edge configurations
 // with known answers, and planes.
 #include "core/convex_body.h"
+#include "core/convex_hull.h"
 #include "core/mass_properties.h"
 #include "core/polyhedron_contact.h"
 #include "core/primitives.h"
@@ -117,4 +118,52 @@ TEST(PolyhedronContact, PlaneTakesTheLowestFaceAsFourPoints)
   EXPECT_EQ(m.npoints, 4);
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(m.points[k].gap, 1e-3, 1e-15);
   EXPECT_FALSE(plane_contact(Vec3::UnitZ(), 0.0, b, 1e-4, m));
+}
+
+TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxis)
+{
+  // the largest separation over face normals and *all* edge-pair axes is the signed distance
+  // (or minus the penetration depth) of two convex bodies; the pruned search must find it too
+  Rng rng(8);
+  int deep = 0;
+  for (int t = 0; t < 3000; ++t) {
+    std::vector<Vec3> pa, pb;
+    for (int k = 0; k < 12; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
+    const Polyhedron ha = convex_hull(pa);
+    const ConvexBody a = convex_body(ha, mass_properties(ha).centroid);
+    const Vec3 xb = uniform(rng, 0.3, 1.1) * unit_vector(rng);
+    Polyhedron hb = convex_hull(pb);
+    for (Vec3 &v : hb.vertices) v += xb;
+    const ConvexBody b = convex_body(hb, mass_properties(hb).centroid);
+    auto sep = [&](const Vec3 &n) {
+      double ha = -1e9, lb = 1e9;
+      for (const Vec3 &v : a.vertices) ha = std::max(ha, n.dot(v));
+      for (const Vec3 &v : b.vertices) lb = std::min(lb, n.dot(v));
+      return lb - ha;
+    };
+    double best = -1e9;
+    for (const Vec3 &n : a.normal) best = std::max(best, sep(n));
+    for (const Vec3 &n : b.normal) best = std::max(best, sep(-n));
+    for (const auto &ea : a.edges)
+      for (const auto &eb : b.edges) {
+        Vec3 n = (a.vertices[ea.b] - a.vertices[ea.a]).cross(b.vertices[eb.b] - b.vertices[eb.a]);
+        if (n.norm() < 1e-9) continue;
+        n.normalize();
+        best = std::max({best, sep(n), sep(-n)});
+      }
+    ContactManifold m;
+    if (!collide(a, b, 0.5, m)) {
+      EXPECT_GT(best, 0.0) << "trial " << t;
+      continue;
+    }
+    double gmin = 1e9;
+    for (int k = 0; k < m.npoints; ++k) gmin = std::min(gmin, m.points[k].gap);
+    if (best < 0) deep++;
+    // the contact's deepest gap is never more than the separation (a contact must not start
+    // late) and, interpenetrating, it is the penetration depth, within the face bias (1e-4 of
+    // the size plus 5%)
+    EXPECT_LE(gmin, best + 1e-12) << "trial " << t;
+    if (best < 0.0) EXPECT_NEAR(gmin, best, 1e-3 + 0.06 * std::fabs(best)) << "trial " << t;
+  }
+  EXPECT_GT(deep, 100);
 }

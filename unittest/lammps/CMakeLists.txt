@@ -12,6 +12,14 @@ foreach(src ${BCM_LAMMPS_TESTS})
   set(_wd ${CMAKE_CURRENT_BINARY_DIR}/${name})
   file(MAKE_DIRECTORY ${_wd})
   add_test(NAME BCM:lammps:${name} COMMAND bcm_${name} WORKING_DIRECTORY ${_wd})
+  if(name STREQUAL "test_fix_bcm_nscd")
+    add_test(NAME BCM:lammps:${name}:np4
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 4 --oversubscribe ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:bcm_${name}> --gtest_filter=*PackingIsTheSame* ${MPIEXEC_POSTFLAGS}
+             WORKING_DIRECTORY ${_wd})
+    set_tests_properties(BCM:lammps:${name}:np4 PROPERTIES TIMEOUT 600
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endif()
   add_test(NAME BCM:lammps:${name}:np2
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
                    $<TARGET_FILE:bcm_${name}> ${MPIEXEC_POSTFLAGS}

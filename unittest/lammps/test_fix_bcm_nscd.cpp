@@ -1,0 +1,364 @@
+// fix bcm/nscd: contact dynamics of rigid cells checked against analytic answers (free fall,
+// rest, sliding on an incline, a stack, a plastic impact), a poured pile (rest, containment,
+// interpenetration, a stress-controlled lid, the same packing on 1, 2 and 4 ranks) and restarts.
+#include "atom.h"
+#include "atom_vec_body.h"
+#include "body_bcm_cell.h"
+#include "input.h"
+#include "lammps.h"
+#include "modify.h"
+#include "fix.h"
+#include "variable.h"
+
+#include "core/primitives.h"
+
+#include "testing/core.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mpi.h>
+#include <sstream>
+
+using namespace LAMMPS_NS;
+
+bool verbose = false;
+
+namespace {
+
+struct Box {
+  double x, y, z;    // centre
+};
+
+// axis-aligned unit cubes (edge 1, density 1: mass 1) at the given centres
+void write_cubes(const std::string &file, const std::vector<Box> &cubes, double L, double H)
+{
+  std::ofstream out(file);
+  out << "cubes\n\n" << cubes.size() << " atoms\n1 atom types\n" << cubes.size() << " bodies\n0 bonds\n1 bond types\n\n"
+      << -L << " " << L << " xlo xhi\n" << -L << " " << L << " ylo yhi\n" << -1.0 << " " << H << " zlo zhi\n\n"
+      << "Masses\n\n1 1.0\n\nAtoms # hybrid\n\n";
+  for (std::size_t i = 0; i < cubes.size(); ++i)
+    out << fmt::format("{} 1 {:.17g} {:.17g} {:.17g} 1 1.0 {}\n", i + 1, cubes[i].x, cubes[i].y, cubes[i].z, i + 1);
+  out << "\nBodies\n\n";
+  const bcm::Polyhedron c = bcm::make_box(1, 1, 1);
+  int nint = 2 + int(c.faces.size());
+  for (const auto &f : c.faces) nint += int(f.size());
+  for (std::size_t i = 0; i < cubes.size(); ++i) {
+    out << i + 1 << " " << nint << " " << 3 * c.vertices.size() << "\n" << c.vertices.size() << " " << c.faces.size();
+    for (const auto &f : c.faces) out << " " << f.size();
+    out << "\n";
+    for (const auto &f : c.faces)
+      for (int v : f) out << v + 1 << " ";
+    out << "\n";
+    for (const auto &v : c.vertices) out << fmt::format("{:.17g} {:.17g} {:.17g}\n", v.x(), v.y(), v.z());
+  }
+}
+
+const std::string style = "units lj\n"
+                          "atom_style hybrid body bcm/cell bond\n"
+                          "atom_modify map array\n"
+                          "boundary f f f\n"
+                          "comm_modify vel yes\n";
+
+struct CellState {
+  double x[3], v[3];
+};
+
+std::map<tagint, CellState> gather(LAMMPS *lmp, MPI_Comm comm)
+{
+  Atom *atom = lmp->atom;
+  std::vector<double> buf;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    buf.push_back(atom->tag[i]);
+    for (int d = 0; d < 3; ++d) buf.push_back(atom->x[i][d]);
+    for (int d = 0; d < 3; ++d) buf.push_back(atom->v[i][d]);
+  }
+  int nprocs;
+  MPI_Comm_size(comm, &nprocs);
+  int n = int(buf.size());
+  std::vector<int> counts(nprocs), displs(nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int p = 1; p < nprocs; ++p) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<double> all(displs.back() + counts.back());
+  MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  std::map<tagint, CellState> out;
+  for (std::size_t m = 0; m < all.size(); m += 7) {
+    CellState &c = out[tagint(all[m])];
+    for (int d = 0; d < 3; ++d) c.x[d] = all[m + 1 + d], c.v[d] = all[m + 4 + d];
+  }
+  return out;
+}
+
+void run_lines(LAMMPS *lmp, const std::string &lines)
+{
+  std::istringstream in(lines);
+  std::string line;
+  while (std::getline(in, line)) lmp->input->one(line);
+}
+
+double fix_vector(LAMMPS *lmp, const char *id, int k)
+{
+  return lmp->modify->get_fix_by_id(id)->compute_vector(k);
+}
+
+// the poured pile: 200 random convex cells (hulls of 20 points on a sphere, d in [0.8, 1.2])
+// on a lattice, poured into a 6 x 6 box; walls on the floor and the four sides
+std::string pile_input(const std::string &extra_fix = "", int steps = 1000)
+{
+  return style +
+      "region box block 0 6 0 6 0 16\n"
+      "create_box 1 box bond/types 1 extra/bond/per/atom 4\n"
+      "mass 1 1.0\n"
+      "neighbor 0.2 bin\n"
+      "neigh_modify every 1 delay 0 check yes\n"
+      "create_grains 200 box 11 cells 1 vertices 20 diameter 0.8 1.2 spacing 1.2\n"
+      "fix g all gravity 1.0 vector 0 0 -1\n"
+      "fix nscd all bcm/nscd mu 0.4 tol 1e-3 alert 0.05 wall zlo fixed 0.0 wall xlo fixed 0.0 wall xhi fixed 6.0 "
+      "wall ylo fixed 0.0 wall yhi fixed 6.0 " +
+      extra_fix +
+      "\n"
+      "timestep 0.005\n"
+      "thermo 100\n"
+      "run " +
+      std::to_string(steps) + " post no\n";
+}
+
+}    // namespace
+
+class FixNSCDTest : public LAMMPSTest {
+ protected:
+  int me = 0, nprocs = 1;
+  std::string prefix;
+  void InitSystem() override
+  {
+    MPI_Comm_rank(MPI_COMM_WORLD, &me);
+    MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
+    prefix = fmt::format("nscd_np{}_", nprocs);
+  }
+  void run(const std::string &lines)
+  {
+    HIDE_OUTPUT([&] { run_lines(lmp, lines); });
+  }
+  // cubes read from a data file, then `forces` (fixes adding forces come first), then the fix
+  void cubes(const std::vector<Box> &list, const std::string &fix, const std::string &forces = "")
+  {
+    const std::string file = prefix + "cubes.data";
+    if (me == 0) write_cubes(file, list, 4.0, 12.0);
+    MPI_Barrier(MPI_COMM_WORLD);
+    run(style + "read_data " + file + "\n" + forces + "\nfix nscd all bcm/nscd " + fix);
+  }
+  double vec(int k) { return fix_vector(lmp, "nscd", k); }
+  std::map<tagint, CellState> state() { return gather(lmp, MPI_COMM_WORLD); }
+};
+
+TEST_F(FixNSCDTest, FreeFallIsExactForTheThetaScheme)
+{
+  for (double theta : {0.5, 0.75, 1.0}) {
+    run("clear");
+    const std::string file = prefix + "one.data";
+    if (me == 0) write_cubes(file, {{0.0, 0.0, 5.0}}, 4.0, 12.0);
+    MPI_Barrier(MPI_COMM_WORLD);
+    run(style + "read_data " + file + "\nvelocity all set 0.1 0 0.3\nfix g all gravity 2.0 vector 0 0 -1\n" +
+        "fix nscd all bcm/nscd theta " + std::to_string(theta) + "\ntimestep 0.01\nrun 100 post no");
+    const auto s = state();
+    const double h = 0.01, g = 2.0, n = 100;
+    // x_{k+1} = x_k + h v_k + theta h^2 (-g): z_n = z0 + n h vz0 - g h^2 (n(n-1)/2 + n theta)
+    EXPECT_NEAR(s.at(1).v[2], 0.3 - g * n * h, 1e-13);
+    EXPECT_NEAR(s.at(1).x[2], 5.0 + n * h * 0.3 - g * h * h * (n * (n - 1) / 2 + n * theta), 1e-12) << theta;
+    EXPECT_NEAR(s.at(1).x[0], 0.1 * n * h, 1e-13);
+    EXPECT_EQ(vec(2), 0.0);    // no contact
+  }
+}
+
+TEST_F(FixNSCDTest, CubeAtRestCarriesItsWeightWithoutDrift)
+{
+  cubes({{0.3, -0.2, 0.5}}, "wall zlo fixed 0.0", "fix g all gravity 1.5 vector 0 0 -1");
+  run("timestep 0.01\nrun 10000 post no");
+  const auto s = state();
+  // documented bound: the resting contact drifts by the NLGS tolerance only, < 1e-9 d per 1e4 steps
+  EXPECT_NEAR(s.at(1).x[2], 0.5, 1e-9);
+  EXPECT_NEAR(s.at(1).x[0], 0.3, 1e-12);
+  EXPECT_LT(std::fabs(s.at(1).v[2]), 1e-12);
+  EXPECT_NEAR(vec(10), 1.5, 1e-10);    // floor force = m g, m = 1
+  EXPECT_EQ(vec(3), 4.0);              // four points: the bottom face's corners
+  EXPECT_EQ(vec(4), 0.0);              // every step converged
+}
+
+TEST_F(FixNSCDTest, BlockOnAnInclineSticksOrSlidesAtTheCoulombRate)
+{
+  const double mu = 0.3, g = 1.0, h = 0.01;
+  for (double deg : {10.0, 25.0}) {
+    run("clear");
+    const double a = deg * M_PI / 180.0;
+    // tilting the floor = tilting gravity: g (sin a, 0, -cos a)
+    cubes({{0.0, 0.0, 0.5}}, fmt::format("mu {} wall zlo fixed 0.0 wmu {}", mu, mu),
+          fmt::format("fix g all gravity {} vector {:.17g} 0 {:.17g}", g, std::sin(a), -std::cos(a)));
+    run(fmt::format("timestep {}\nrun 100 post no", h));
+    const double v1 = state().at(1).v[0];
+    run("run 100 post no");
+    const double v2 = state().at(1).v[0];
+    const double accel = (v2 - v1) / (100 * h);
+    if (std::tan(a) < mu) {
+      EXPECT_LT(std::fabs(v2), 1e-10) << deg;
+    } else {
+      const double expect = g * (std::sin(a) - mu * std::cos(a));
+      EXPECT_NEAR(accel / expect, 1.0, 0.01) << deg;
+    }
+    EXPECT_NEAR(state().at(1).x[2], 0.5, 1e-9);
+  }
+}
+
+TEST_F(FixNSCDTest, StackOfFiveCubesStaysAtRest)
+{
+  std::vector<Box> stack;
+  for (int k = 0; k < 5; ++k) stack.push_back({0.0, 0.0, 0.5 + k});
+  cubes(stack, "wall zlo fixed 0.0 tol 1e-6 sweeps 5000", "fix g all gravity 1.0 vector 0 0 -1");
+  run("timestep 0.01\nrun 1000 post no");
+  const auto s = state();
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(s.at(k + 1).x[2], 0.5 + k, 2e-8) << "cube " << k + 1;    // NLGS tolerance 1e-6
+    EXPECT_LT(std::fabs(s.at(k + 1).v[2]), 1e-9);
+  }
+  EXPECT_NEAR(vec(10), 5.0, 1e-4);    // floor carries all five
+  EXPECT_EQ(vec(4), 0.0);
+}
+
+TEST_F(FixNSCDTest, PlasticImpactDoesNotBounce)
+{
+  cubes({{0.0, 0.0, 1.0}}, "wall zlo fixed 0.0 alert 0.2", "fix g all gravity 1.0 vector 0 0 -1");
+  run("timestep 0.01");
+  // falls 0.5: impact speed ~1; after it the cube never moves up
+  double vmax_after = -1.0;
+  bool landed = false;
+  for (int k = 0; k < 200; ++k) {
+    run("run 1 post no");
+    const auto s = state();
+    if (vec(3) > 0) landed = true;
+    if (landed) vmax_after = std::max(vmax_after, s.at(1).v[2]);
+  }
+  EXPECT_TRUE(landed);
+  EXPECT_LE(vmax_after, 1e-8);    // of an impact speed of 1
+  EXPECT_NEAR(state().at(1).x[2], 0.5, 1e-6);
+  EXPECT_LT(std::fabs(state().at(1).v[2]), 1e-6);
+}
+
+TEST_F(FixNSCDTest, PouredPileComesToRestAndALidReachesItsStress)
+{
+  run(pile_input());
+  // at rest: kinetic energy a tiny fraction of the potential energy released
+  run("variable ke equal ke*atoms\nvariable m equal mass(all)");
+  const double ke = lmp->input->variable->compute_equal("v_ke");
+  const double mass = lmp->input->variable->compute_equal("v_m");
+  EXPECT_LT(ke, 1e-6 * mass * 1.0 * 1.0);    // m g d with g = d = 1
+  const auto s = state();
+  ASSERT_EQ(s.size(), 200u);
+  for (const auto &[tag, c] : s) {
+    EXPECT_GT(c.x[2], 0.0);
+    for (int d = 0; d < 2; ++d) EXPECT_TRUE(c.x[d] > 0.0 && c.x[d] < 6.0) << "cell " << tag;
+  }
+  const double gap = vec(7);
+  if (me == 0)
+    std::fprintf(stderr, "[ pile ] deepest interpenetration %.3g d, %g contact points, %g sweeps\n", -gap, vec(3),
+                 vec(0));
+  EXPECT_GT(gap, -0.02);    // documented bound: 2% of the grain size
+
+  // a stress-controlled lid just above the pile: its force reaches sigma A
+  run("variable ztop equal bound(all,zmax)+0.8\n"
+      "unfix nscd\n"
+      "fix nscd all bcm/nscd mu 0.4 tol 1e-3 alert 0.05 wall zlo fixed 0.0 wall xlo fixed 0.0 wall xhi fixed 6.0 "
+      "wall ylo fixed 0.0 wall yhi fixed 6.0 wall zhi stress ${ztop} 2.0 mass 5\n"
+      "run 800 post no");
+  if (me == 0)
+    std::fprintf(stderr, "[ pile ] lid at %.4f, velocity %.3g, force %.5g (target %g)\n", vec(8 + 15), vec(9 + 15),
+                 vec(10 + 15), 72.0);
+  EXPECT_NEAR(vec(8 + 5 * 3 + 2) / (2.0 * 36.0), 1.0, 0.01);    // zhi is the 6th wall
+  EXPECT_LT(std::fabs(vec(8 + 5 * 3 + 1)), 1e-3);
+}
+
+TEST_F(FixNSCDTest, PackingIsTheSameOnOneRankAndOnAll)
+{
+  if (nprocs == 1) GTEST_SKIP() << "compares a run on all ranks with one on rank 0 alone";
+  const std::string input = pile_input() + "variable zbar equal xcm(all,z)\n";
+  run(input);
+  const double zbar = lmp->input->variable->compute_equal("v_zbar");
+  double zsolo = 0.0;
+  if (me == 0) {
+    const char *args[] = {"lmp", "-log", "none", "-echo", "none", "-screen", "none", nullptr};
+    auto *solo = new LAMMPS(7, (char **) args, MPI_COMM_SELF);
+    run_lines(solo, input);
+    zsolo = solo->input->variable->compute_equal("v_zbar");
+    delete solo;
+    // packing fraction = V_s / (A 2 zbar): equal within 1% when the mean heights are
+    std::fprintf(stderr, "[ pile ] mean height on %d ranks %.6f, on 1 rank %.6f\n", nprocs, zbar, zsolo);
+  }
+  MPI_Bcast(&zsolo, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  EXPECT_NEAR(zbar / zsolo, 1.0, 0.01);
+}
+
+TEST_F(FixNSCDTest, RestartContinuesIdentically)
+{
+  const std::string setup = style +
+      "region box block 0 4 0 4 0 12\n"
+      "create_box 1 box bond/types 1 extra/bond/per/atom 4\n"
+      "mass 1 1.0\n"
+      "create_grains 30 box 3 cells 1 vertices 20 diameter 0.8 1.2 spacing 1.2\n";
+  const std::string fixes = "neighbor 0.2 bin\nneigh_modify every 1 delay 0 check yes\n"
+                            "fix g all gravity 1.0 vector 0 0 -1\n"
+                            "fix nscd all bcm/nscd mu 0.4 tol 1e-4 alert 0.05 wall zlo fixed 0.0 wall xlo fixed 0.0 "
+                            "wall xhi fixed 4.0 wall ylo fixed 0.0 wall yhi fixed 4.0 wall zhi velocity 11.0 -0.5\n"
+                            "timestep 0.005\n";
+  run(setup + fixes + "run 300 post no");
+  const auto a = state();
+  const double lid_a = vec(8 + 5 * 3), force_a = vec(8 + 5 * 3 + 2);
+  const std::string file = prefix + "nscd.restart";
+  run("clear\n" + setup + fixes + "run 150 post no\nwrite_restart " + file);
+  run("clear\nread_restart " + file + "\ncomm_modify vel yes\n" + fixes + "run 150 post no");
+  const auto b = state();
+  ASSERT_EQ(a.size(), b.size());
+  double dx = 0.0;
+  for (const auto &[tag, c] : a)
+    for (int d = 0; d < 3; ++d) dx = std::max(dx, std::fabs(c.x[d] - b.at(tag).x[d]));
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_DOUBLE_EQ(vec(8 + 5 * 3), lid_a);
+  EXPECT_NEAR(vec(8 + 5 * 3 + 2), force_a, 1e-9 * std::fabs(force_a) + 1e-12);
+}
+
+// ---- bad input ------------------------------------------------------------------------------
+
+TEST_F(FixNSCDTest, Errors)
+{
+  if (nprocs > 1) GTEST_SKIP() << "error tests run on one rank";
+  cubes({{0.0, 0.0, 0.5}}, "wall zlo fixed 0.0");
+  TEST_FAILURE(".*Unknown fix bcm/nscd keyword bogus.*", command("fix b all bcm/nscd bogus 1"););
+  TEST_FAILURE(".*theta must be in \\[0.5, 1\\].*", command("fix b all bcm/nscd theta 0.2"););
+  TEST_FAILURE(".*stress -1 is negative.*", command("fix b all bcm/nscd wall zhi stress 5.0 -1"););
+  TEST_FAILURE(".*wall face must be.*", command("fix b all bcm/nscd wall top fixed 1.0"););
+  TEST_FAILURE(".*wall zlo given twice.*", command("fix b all bcm/nscd wall zlo fixed 0 wall zlo fixed 1"););
+  TEST_FAILURE(".*wall mass must be positive.*", command("fix b all bcm/nscd wall zhi stress 5.0 1.0 mass 0"););
+  TEST_FAILURE(".*tol must be positive.*", command("fix b all bcm/nscd tol 0"););
+  TEST_FAILURE(".*both integrate the same atoms.*", {
+    command("fix n2 all nve/body");
+    command("run 0 post no");
+  });
+  command("unfix n2");
+  TEST_FAILURE(".*adds forces after fix bcm/nscd.*", {
+    command("fix g all gravity 1.0 vector 0 0 -1");
+    command("run 0 post no");
+  });
+  command("unfix g");
+  command("comm_modify vel no");
+  TEST_FAILURE(".*requires ghost velocities.*", command("run 0 post no"););
+}
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleMock(&argc, argv);
+  if ((argc > 1) && (strcmp(argv[1], "-v") == 0)) verbose = true;
+  int rv = RUN_ALL_TESTS();
+  MPI_Finalize();
+  return rv;
+}
