@@ -8,6 +8,7 @@
 #include "atom.h"
 #include "atom_vec_body.h"
 #include "body_bcm_cell.h"
+#include "bond_bcm.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -50,8 +51,8 @@ Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
 /* ---------------------------------------------------------------------- */
 
 FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), cells(nullptr), list(nullptr), cutoff(0.0), comm_mode(VELOCITY), last_sweeps(0),
-    last_contacts(0), last_points(0), last_residual(0.0), last_min_gap(0.0), nonconverged(0), nsteps(0), total_sweeps(0),
+    Fix(lmp, narg, arg), cells(nullptr), bond(nullptr), list(nullptr), cutoff(0.0), comm_mode(VELOCITY), last_sweeps(0),
+    last_contacts(0), last_points(0), last_residual(0.0), last_min_gap(0.0), du_ext(0.0), m_min(0.0), nonconverged(0), nsteps(0), total_sweeps(0),
     total_point_sweeps(0), total_cells(0), time_detect(0.0), time_solve(0.0), warnings(0)
 {
   theta = 0.5;
@@ -183,6 +184,8 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
       for (int j = jlo; j <= jhi; j++) mu_type[i][j] = mu_type[j][i] = m;
 
   time_integrate = 1;
+  force_reneighbor = 1;
+  next_reneighbor = -1;
   scalar_flag = 1;
   vector_flag = 1;
   size_vector = NVECTOR_BASE + 3 * int(walls.size());
@@ -222,6 +225,9 @@ void FixBCMNSCD::init()
   if (domain->dimension != 3) error->all(FLERR, "Fix bcm/nscd requires a 3d simulation");
   if (!comm->ghost_velocity) error->all(FLERR, "Fix bcm/nscd requires ghost velocities: use comm_modify vel yes");
   if (utils::strmatch(update->integrate_style, "^respa")) error->all(FLERR, "Fix bcm/nscd does not support run_style respa");
+
+  bond = dynamic_cast<BondBCM *>(force->bond_match("bcm"));
+  if (force->bond && !bond) error->all(FLERR, "Fix bcm/nscd works with bond_style bcm only");
 
   // time integration is ours alone; forces must be in f before our post_force
   bool after = false;
@@ -341,6 +347,18 @@ void FixBCMNSCD::setup_bodies()
       bodies[i].w = inv_inertia0[i] * (L + h * vec_of(atom->torque[i]));
     }
   }
+  // the velocity change external forces give in one step, and the lightest cell: the scale
+  // below which contact impulses count as nothing for convergence
+  double scale[2] = {0.0, -1e300}, scale_all[2];
+  for (int i = 0; i < nlocal; i++)
+    if ((atom->mask[i] & groupbit) && atom->body[i] >= 0) {
+      scale[0] = std::max(scale[0], h * vec_of(atom->f[i]).norm() / atom->rmass[i]);
+      scale[1] = std::max(scale[1], -atom->rmass[i]);
+    }
+  MPI_Allreduce(scale, scale_all, 2, MPI_DOUBLE, MPI_MAX, world);
+  du_ext = scale_all[0];
+  m_min = -scale_all[1];
+
   // ghosts get the owners' free velocities
   comm_mode = VELOCITY;
   comm->forward_comm(this);
@@ -372,7 +390,8 @@ const bcm::ConvexBody &FixBCMNSCD::shape(int i)
   return shapes[i];
 }
 
-void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int own, tagint other, double mu)
+void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int own, tagint other, double mu,
+                              const BondPoints *bp)
 {
   const double h = update->dt;
   const Mat3 frame = bcm::contact_frame(m.normal);
@@ -381,13 +400,24 @@ void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int o
     c.a = a;
     c.b = b;
     c.frame = frame;
-    c.ra = a < int(xm.size()) ? Vec3(m.points[k].x - xm[a]) : Vec3::Zero();
-    c.rb = m.points[k].x - xm[b];
+    // lever arms to the surface point of each body, not to the midpoint: with an
+    // interpenetration g < 0 a midpoint arm would let a turning cell sink further each step
+    const Vec3 half = 0.5 * m.points[k].gap * m.normal;
+    c.ra = a < int(xm.size()) ? Vec3(m.points[k].x - half - xm[a]) : Vec3::Zero();
+    c.rb = m.points[k].x + half - xm[b];
     c.mu = mu;
     c.shift = std::max(0.0, m.points[k].gap) / h;
+    if (bp) {
+      // an intact bond point: cohesive law, signed gap correction (physics.md O11)
+      c.law = bp->law;
+      c.cap_n = bp->cap_n;
+      c.cap_t = bp->cap_t;
+      c.bond = bp->index;
+      c.shift = m.points[k].gap / h;
+    }
     c.W.setZero();
     // warm start from the owner's history: same partner, point within a tenth of the cell size
-    const Vec3 body_point = qm[own].conjugate() * (m.points[k].x - xm[own]);
+    const Vec3 body_point = qm[own].conjugate() * (xm[b] + c.rb - xm[own]);
     const auto &hist = history[own];
     double best = 0.01 * atom->radius[own] * atom->radius[own];
     for (std::size_t e = 0; e + NHIST <= hist.size(); e += NHIST) {
@@ -423,12 +453,15 @@ void FixBCMNSCD::detect()
       if (!(atom->mask[j] & groupbit) || atom->body[j] < 0 || tag[j] == tag[i]) continue;
       if (j >= nlocal && tag[j] < tag[i]) continue;
       const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
+      if (bonded(a, tag[b])) continue;    // an intact bond carries this face
       if ((xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + alert) continue;
       if (!bcm::collide(shape(a), shape(b), alert, m)) continue;
       npairs++;
       add_contacts(a, b, m, a, tag[b], mu_of(type[a], type[b]));
     }
   }
+  if (bond) detect_bonds();
+
   // cell-wall
   for (std::size_t k = 0; k < walls.size(); k++) {
     const Wall &w = walls[k];
@@ -443,6 +476,142 @@ void FixBCMNSCD::detect()
     }
   }
   last_contacts = npairs;
+}
+
+// an intact bond joins owned cell i and the cell with ID t: t is among i's 1-2 special partners
+bool FixBCMNSCD::bonded(int i, tagint t) const
+{
+  if (!bond || !atom->nspecial) return false;
+  if (i >= atom->nlocal) return false;
+  const tagint *sp = atom->special[i];
+  for (int k = 0; k < atom->nspecial[i][0]; k++)
+    if (sp[k] == t) return true;
+  return false;
+}
+
+// every intact bond of this rank: points at the corners of the shared face (at most 4), each
+// carrying S / n of the face's strength (physics.md §3)
+void FixBCMNSCD::detect_bonds()
+{
+  const double h = update->dt;
+  const tagint *tag = atom->tag;
+  int **bondlist = neighbor->bondlist;
+  bond_info.clear();
+  for (int e = 0; e < neighbor->nbondlist; e++) {
+    const int type = bondlist[e][2];
+    if (type <= 0) continue;
+    const int i1 = bondlist[e][0], i2 = bondlist[e][1];
+    if (atom->body[i1] < 0 || atom->body[i2] < 0) continue;
+    const int a = tag[i1] < tag[i2] ? i1 : i2, b = tag[i1] < tag[i2] ? i2 : i1;
+    const std::vector<int> na = cells->face_neighbors(atom->body[a]), nb = cells->face_neighbors(atom->body[b]);
+    const int fa = int(std::find(na.begin(), na.end(), int(tag[b])) - na.begin());
+    const int fb = int(std::find(nb.begin(), nb.end(), int(tag[a])) - nb.begin());
+    if (fa == int(na.size()) || fb == int(nb.size()))
+      error->one(FLERR, "Bond {}-{}: the cells share no face (their shapes need face neighbour IDs, as "
+                 "create_grains writes them)", tag[a], tag[b]);
+    const bcm::ConvexBody &A = shape(a), &B = shape(b);
+    const Vec3 n = A.normal[fa];
+    bcm::ContactManifold m;
+    m.normal = n;
+    m.kind = bcm::ContactManifold::FACE_A;
+    std::vector<bcm::ContactPoint> pts;
+    for (int v : A.faces[fa]) {
+      const Vec3 &x = A.vertices[v];
+      const double g = B.normal[fb].dot(x) - B.offset[fb];    // distance to b's face plane
+      pts.push_back({x + 0.5 * g * n, g});
+    }
+    const int np = bcm::reduce_to_four(pts.data(), int(pts.size()), n);
+    m.npoints = np;
+    for (int k = 0; k < np; k++) m.points[k] = pts[k];
+    const double area = bcm::face_area(cells->body_shape(atom->body[a]), fa);
+    BondInfo info;
+    info.a = a, info.b = b, info.type = type, info.area = area, info.n = n;
+    info.center = Vec3::Zero();
+    for (int k = 0; k < np; k++) info.center += pts[k].x / np;
+    BondPoints bp;
+    bp.index = int(bond_info.size());
+    bp.law = bond->law[type] == BondBCM::TRESCA ? bcm::SolverContact::TRESCA : bcm::SolverContact::MOHR;
+    const double big = bond->breakable[type] ? 1.0 : 1e30;    // unbreakable: caps out of reach
+    bp.cap_n = big * bond->ct[type] * area / np * h;
+    bp.cap_t = big * bond->cs[type] * area / np * h;
+    bond_info.push_back(info);
+    // history is kept by the cell that stores the bond (owned here)
+    const int own = i1 < atom->nlocal ? i1 : i2;
+    add_contacts(a, b, m, own, own == a ? tag[b] : tag[a], 0.0, &bp);
+  }
+}
+
+// after the solve (physics.md §4.4): a face whose normal force reaches C_t S (tension) or whose
+// tangential force reaches C_s S (shear) is lost; Mohr: a face any of whose points slipped or
+// opened. All ranks learn of every break, drop the pair from their special lists and the bond
+// from their atoms; the broken face is a frictional contact from the next step on
+void FixBCMNSCD::break_bonds()
+{
+  const double h = update->dt;
+  const tagint *tag = atom->tag;
+  std::vector<Vec3> force(bond_info.size(), Vec3::Zero());
+  std::vector<char> capped(bond_info.size(), 0);
+  for (const auto &c : contacts)
+    if (c.bond >= 0) force[c.bond] += c.frame.transpose() * c.r / h, capped[c.bond] |= c.capped;
+  constexpr double EPS = 1.0e-6;
+  std::vector<double> mine;    // per broken bond: tag a, tag b, grain, mode, F_n, F_t, x y z
+  for (std::size_t k = 0; k < bond_info.size(); k++) {
+    const BondInfo &bi = bond_info[k];
+    if (!bond->breakable[bi.type]) continue;
+    const double fn = force[k].dot(bi.n);                       // > 0 compression
+    const double ft = (force[k] - fn * bi.n).norm();
+    const double rt = -fn / (bond->ct[bi.type] * bi.area), rs = ft / (bond->cs[bi.type] * bi.area);
+    bool lost = rt >= 1.0 - EPS || rs >= 1.0 - EPS;
+    if (bond->law[bi.type] == BondBCM::MOHR) lost = capped[k];
+    if (!lost) continue;
+    const int mode = rt >= rs ? BondBCM::TENSION : BondBCM::SHEAR;
+    const tagint grain = atom->molecule ? atom->molecule[bi.a] : 0;
+    mine.insert(mine.end(), {double(tag[bi.a]), double(tag[bi.b]), double(grain), double(mode), fn, ft,
+                             bi.center.x(), bi.center.y(), bi.center.z()});
+  }
+  int n = int(mine.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  const int total = displs.back() + counts.back();
+  if (total == 0) return;
+  std::vector<double> all(total);
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
+
+  for (int m = 0; m < total; m += 9) {
+    const tagint ta = tagint(all[m]), tb = tagint(all[m + 1]);
+    const int mode = int(all[m + 3]);
+    (mode == BondBCM::TENSION ? bond->lost_tension : bond->lost_shear)++;
+    if (comm->me == 0) bond->log_broken(update->ntimestep, ta, tb, tagint(all[m + 2]), mode, all[m + 4], all[m + 5], &all[m + 6]);
+    for (const tagint t : {ta, tb}) {
+      const int i = atom->map(t);
+      if (i < 0 || i >= atom->nlocal) continue;
+      const tagint other = t == ta ? tb : ta;
+      // the bond itself: type 0 is a broken bond for LAMMPS (not written to data files)
+      for (int k = 0; k < atom->num_bond[i]; k++)
+        if (atom->bond_atom[i][k] == other) atom->bond_type[i][k] = 0;
+      // the 1-2 special partner
+      tagint *sp = atom->special[i];
+      int &n12 = atom->nspecial[i][0];
+      for (int k = 0; k < n12; k++)
+        if (sp[k] == other) {
+          const int ntot = atom->nspecial[i][2];
+          for (int q = k; q + 1 < ntot; q++) sp[q] = sp[q + 1];
+          n12--, atom->nspecial[i][1]--, atom->nspecial[i][2]--;
+          break;
+        }
+    }
+  }
+  for (int nb = 0; nb < neighbor->nbondlist; nb++) {
+    const int i1 = neighbor->bondlist[nb][0], i2 = neighbor->bondlist[nb][1];
+    for (int m = 0; m < total; m += 9) {
+      const tagint ta = tagint(all[m]), tb = tagint(all[m + 1]);
+      if ((tag[i1] == ta && tag[i2] == tb) || (tag[i1] == tb && tag[i2] == ta)) neighbor->bondlist[nb][2] = 0;
+    }
+  }
+  atom->nbonds -= total / 9;
+  if (comm->me == 0) bond->flush_log();
+  next_reneighbor = update->ntimestep + 1;    // the broken faces enter the contact detection
 }
 
 // the order of points is that of their (tag, tag) pairs, not of local indices: the same
@@ -582,7 +751,7 @@ void FixBCMNSCD::post_force(int)
       MPI_Allreduce(s, sa, 6, MPI_DOUBLE, MPI_SUM, world);
       bcm::QuadSums qa;
       qa.n = sa[0], qa.wr2 = sa[1], qa.du2 = sa[2], qa.du2r2 = sa[3], qa.wrr = sa[4], qa.dur = sa[5];
-      const bcm::QuadNorm norm = bcm::quad_norm(qa, tol);
+      const bcm::QuadNorm norm = bcm::quad_norm(qa, tol, du_ext, du_ext * du_ext * m_min);
       residual = norm.residual(tol);
       converged = norm.converged;
     }
@@ -617,6 +786,8 @@ void FixBCMNSCD::post_force(int)
     walls[k].force = wfa[k];
     walls[k].velocity = bodies[nall + k].v.dot(Vec3::Unit(walls[k].dim));
   }
+
+  if (bond) break_bonds();
 
   // history: the force of every point, kept by the cell owning the contact
   for (int i = 0; i < nlocal; i++) history[i].clear();

@@ -65,6 +65,7 @@ class FixBCMNSCD : public Fix {
   double mu_default;
   std::vector<std::vector<double>> mu_type;    // per type pair, [1..ntypes]
   class BodyBCMCell *cells;
+  class BondBCM *bond;    // bond_style bcm, or none
   class NeighList *list;
   double cutoff;
 
@@ -102,13 +103,29 @@ class FixBCMNSCD : public Fix {
   // --- statistics
   int last_sweeps, last_contacts, last_points;
   double last_residual, last_min_gap;
+  double du_ext, m_min;    // convergence floors of the step
   bigint nonconverged, nsteps, total_sweeps, total_point_sweeps, total_cells;
   double time_detect, time_solve;
   int warnings;
 
   void setup_bodies();
   void detect();
-  void add_contacts(int a, int b, const bcm::ContactManifold &m, int owner_local, tagint other, double mu);
+  struct BondPoints {
+    int index;
+    bcm::SolverContact::Law law;
+    double cap_n, cap_t;
+  };
+  struct BondInfo {
+    int a, b, type;
+    double area;
+    bcm::Vec3 n, center;
+  };
+  std::vector<BondInfo> bond_info;
+  void add_contacts(int a, int b, const bcm::ContactManifold &m, int owner_local, tagint other, double mu,
+                    const BondPoints *bp = nullptr);
+  bool bonded(int i, tagint t) const;
+  void detect_bonds();
+  void break_bonds();
   const bcm::ConvexBody &shape(int i);
   void warm_start();
   void begin_sync();

@@ -36,10 +36,13 @@ QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &ord
     Vec3 b = relative_velocity(c, bodies) - c.W * c.r;
     b.z() += c.shift;
     Vec3 r;
-    c.status = signorini_coulomb(c.W, c.Winv, b, c.mu, r);
+    if (c.law == SolverContact::COULOMB) c.status = signorini_coulomb(c.W, c.Winv, b, c.mu, r);
+    else if (c.law == SolverContact::TRESCA)
+      c.capped = cohesive_tresca(c.W, c.Winv, b, c.cap_n, c.cap_t, r) != BondStatus::glued;
+    else c.capped = !cohesive_mohr_coulomb(c.W, c.Winv, b, c.cap_n, c.cap_t, r);
     if (relax != 1.0) r = relax * r + (1.0 - relax) * c.r;
     const Vec3 dr = r - c.r;
-    if (r.squaredNorm() > 0.0 || c.r.squaredNorm() > 0.0) {
+    if (r.squaredNorm() > 0.0 || c.r.squaredNorm() > 0.0 || c.law != SolverContact::COULOMB) {
       const Vec3 du = c.W * dr, wr = c.W * r, rbar = 0.5 * (r + c.r);
       q.n += 1.0;
       q.wr2 += wr.squaredNorm();
@@ -54,14 +57,16 @@ QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &ord
   return q;
 }
 
-QuadNorm quad_norm(const QuadSums &s, double tol)
+QuadNorm quad_norm(const QuadSums &s, double tol, double wr_floor, double wrr_floor)
 {
   QuadNorm qn;
-  if (s.n <= 0.0 || s.wrr <= 0.0) return qn;    // nothing pushes: converged
-  const double quad_wr = std::sqrt(s.wr2 / s.n), mean_wrr = s.wrr / s.n;
+  if (s.n <= 0.0) return qn;    // no contact carries anything: converged
+  const double quad_wr = std::max(std::sqrt(s.wr2 / s.n), wr_floor);
+  const double mean_wrr = std::max(s.wrr / s.n, wrr_floor);
+  if (!(quad_wr > 0.0 && mean_wrr > 0.0)) return qn;
   qn.quad_dv = std::sqrt(s.du2 / s.n) / (quad_wr * tol);
   qn.quad_dvr = std::sqrt(s.du2r2 / s.n) / (mean_wrr * tol);
-  qn.mean_dvor = s.dur / (s.wrr * tol);
+  qn.mean_dvor = s.dur / (s.n * mean_wrr * tol);
   qn.converged = std::fabs(qn.mean_dvor) < 1.0 && qn.quad_dv < 1.0 && qn.quad_dvr < 1.0;
   return qn;
 }

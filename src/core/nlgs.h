@@ -4,6 +4,7 @@
 #ifndef BCM_CORE_NLGS_H
 #define BCM_CORE_NLGS_H
 
+#include "core/cohesive_law.h"
 #include "core/local_solver.h"
 
 #include <vector>
@@ -26,6 +27,12 @@ struct SolverContact {
   double shift;             // max(0, g)/h added to U_n: the gap closes at most within the step (IQS)
   Vec3 r = Vec3::Zero();    // impulse on b, local (t, s, n)
   ContactStatus status = ContactStatus::open;
+  // an intact bond point: a cohesive law with impulse caps a (tension) and c (shear) of the
+  // step, and a signed shift g/h that keeps the faces glued (physics.md O11)
+  enum Law { COULOMB, TRESCA, MOHR } law = COULOMB;
+  double cap_n = 0.0, cap_t = 0.0;
+  int bond = -1;               // index of its bond, for the failure test
+  bool capped = false;         // the last solve hit a cap (Tresca) or slid/opened (Mohr)
 };
 
 // LMGC90's 'Quad' convergence measures (physics.md §4.2), summed over one sweep's updates
@@ -44,7 +51,9 @@ struct QuadNorm {
   bool converged = true;
   double residual(double tol) const { return tol * std::max({quad_dv, quad_dvr, std::fabs(mean_dvor)}); }
 };
-QuadNorm quad_norm(const QuadSums &s, double tol);
+// wr_floor and wrr_floor bound |W R| and W R . R from below: without them a contact set that
+// carries (almost) nothing, e.g. cells falling together, would never pass the relative test.
+QuadNorm quad_norm(const QuadSums &s, double tol, double wr_floor = 0.0, double wrr_floor = 0.0);
 
 // relative velocity of b with respect to a at the contact, local coordinates
 Vec3 relative_velocity(const SolverContact &c, const std::vector<SolverBody> &bodies);

@@ -223,7 +223,8 @@ bool plane_contact(const Vec3 &normal, double offset, const ConvexBody &b, doubl
   if (pts.empty()) return false;
   m.normal = normal;
   m.kind = ContactManifold::PLANE;
-  m.npoints = reduce_to_four(pts.data(), int(pts.size()), normal);
+  std::sort(pts.begin(), pts.end(), [](const ContactPoint &x, const ContactPoint &y) { return x.gap < y.gap; });
+  m.npoints = std::min(int(pts.size()), int(ContactManifold::MAXPOINTS));
   for (int k = 0; k < m.npoints; ++k) m.points[k] = pts[k];
   return true;
 }

@@ -15,16 +15,19 @@ struct ContactPoint {
 };
 
 struct ContactManifold {
+  static constexpr int MAXPOINTS = 16;
   Vec3 normal = Vec3::Zero();        // unit, from A to B
   int npoints = 0;
-  ContactPoint points[4];
+  ContactPoint points[MAXPOINTS];
   enum Kind { FACE_A, FACE_B, EDGE_EDGE, PLANE } kind = FACE_A;
 };
 
 // Points of A and B closer than `alert` (a distance); false when none.
 bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m);
 
-// Cell b against the plane {x : normal . x = offset} whose normal points toward the cell.
+// Cell b against the plane {x : normal . x = offset} whose normal points toward the cell: every
+// vertex within the alert distance (the MAXPOINTS deepest): a flat wall has no face to clip,
+// and a vertex left out could sink into it while the cell rocks.
 bool plane_contact(const Vec3 &normal, double offset, const ConvexBody &b, double alert, ContactManifold &m);
 
 // Keep at most 4 of n points (the deepest, then those spanning the largest area); in place.

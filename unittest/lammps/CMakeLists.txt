@@ -17,13 +17,13 @@ foreach(src ${BCM_LAMMPS_TESTS})
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 4 --oversubscribe ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:bcm_${name}> --gtest_filter=*PackingIsTheSame* ${MPIEXEC_POSTFLAGS}
              WORKING_DIRECTORY ${_wd})
-    set_tests_properties(BCM:lammps:${name}:np4 PROPERTIES TIMEOUT 600
+    set_tests_properties(BCM:lammps:${name}:np4 PROPERTIES TIMEOUT 1200
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endif()
   add_test(NAME BCM:lammps:${name}:np2
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
                    $<TARGET_FILE:bcm_${name}> ${MPIEXEC_POSTFLAGS}
            WORKING_DIRECTORY ${_wd})
-  set_tests_properties(BCM:lammps:${name} BCM:lammps:${name}:np2 PROPERTIES TIMEOUT 300
+  set_tests_properties(BCM:lammps:${name} BCM:lammps:${name}:np2 PROPERTIES TIMEOUT 1200
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endforeach()

@@ -1,0 +1,176 @@
+/* ----------------------------------------------------------------------
+   BCM package for LAMMPS: the 3D bonded-cell method.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#include "bond_bcm.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+BondBCM::BondBCM(LAMMPS *lmp) :
+    Bond(lmp), ct(nullptr), cs(nullptr), law(nullptr), breakable(nullptr), nb0(-1), lost_tension(0),
+    lost_shear(0), fp(nullptr)
+{
+  born_matrix_enable = 0;
+  writedata = 1;
+}
+
+BondBCM::~BondBCM()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(ct);
+    memory->destroy(cs);
+    memory->destroy(law);
+    memory->destroy(breakable);
+  }
+  if (fp) fclose(fp);
+}
+
+void BondBCM::allocate()
+{
+  allocated = 1;
+  const int n = atom->nbondtypes + 1;
+  memory->create(ct, n, "bond:ct");
+  memory->create(cs, n, "bond:cs");
+  memory->create(law, n, "bond:law");
+  memory->create(breakable, n, "bond:breakable");
+  memory->create(setflag, n, "bond:setflag");
+  for (int i = 1; i < n; i++) setflag[i] = 0;
+}
+
+// bond_style bcm [log file]
+void BondBCM::settings(int narg, char **arg)
+{
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "log") == 0) {
+      if (iarg + 1 >= narg) utils::missing_cmd_args(FLERR, "bond_style bcm log", error);
+      logfile = arg[iarg + 1];
+      iarg += 2;
+    } else error->all(FLERR, "Unknown bond_style bcm keyword {}", arg[iarg]);
+  }
+  if (!logfile.empty() && comm->me == 0) {
+    if (fp) fclose(fp);
+    fp = fopen(logfile.c_str(), "w");
+    if (!fp) error->one(FLERR, "Cannot open bond_style bcm log file {}: {}", logfile, utils::getsyserror());
+    fputs("# broken bonds: step atom-ID atom-ID grain mode(1=tension,2=shear) F_n F_t x y z\n", fp);
+  }
+}
+
+// bond_coeff T C_t C_s [law tresca|mohr] [unbreakable]
+void BondBCM::coeff(int narg, char **arg)
+{
+  if (narg < 3) error->all(FLERR, "Incorrect args for bond_style bcm coefficients: expected T C_t C_s [keywords]");
+  if (!allocated) allocate();
+  int ilo, ihi;
+  utils::bounds(FLERR, arg[0], 1, atom->nbondtypes, ilo, ihi, error);
+  const double ct_one = utils::numeric(FLERR, arg[1], false, lmp);
+  const double cs_one = utils::numeric(FLERR, arg[2], false, lmp);
+  if (!(ct_one > 0.0) || !(cs_one > 0.0))
+    error->all(FLERR, "Bond_style bcm strengths must be positive, got C_t = {}, C_s = {}", ct_one, cs_one);
+  int law_one = TRESCA, breakable_one = 1;
+  for (int iarg = 3; iarg < narg; iarg++) {
+    if (strcmp(arg[iarg], "law") == 0) {
+      if (iarg + 1 >= narg) utils::missing_cmd_args(FLERR, "bond_coeff law", error);
+      const std::string l = arg[++iarg];
+      if (l == "tresca") law_one = TRESCA;
+      else if (l == "mohr") law_one = MOHR;
+      else error->all(FLERR, "Bond_style bcm law must be tresca or mohr, got {}", l);
+    } else if (strcmp(arg[iarg], "unbreakable") == 0) {
+      breakable_one = 0;
+    } else error->all(FLERR, "Unknown bond_style bcm coefficient keyword {}", arg[iarg]);
+  }
+  for (int i = ilo; i <= ihi; i++) {
+    ct[i] = ct_one;
+    cs[i] = cs_one;
+    law[i] = law_one;
+    breakable[i] = breakable_one;
+    setflag[i] = 1;
+  }
+}
+
+void BondBCM::init_style()
+{
+  if (!force->newton_bond)
+    error->all(FLERR, "Bond_style bcm requires newton_bond on: each bond is decided by one rank");
+  if (nb0 < 0) nb0 = atom->nbonds;    // the bonds of the sample when it is first run
+}
+
+// forces come from fix bcm/nscd
+void BondBCM::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+}
+
+double BondBCM::single(int, double, int, int, double &fforce)
+{
+  fforce = 0.0;
+  return 0.0;
+}
+
+void BondBCM::log_broken(bigint step, tagint a, tagint b, tagint grain, int mode, double fn, double ft,
+                         const double *x)
+{
+  if (fp) utils::print(fp, "{} {} {} {} {} {:.8g} {:.8g} {:.10g} {:.10g} {:.10g}\n", step, a, b, grain, mode, fn, ft, x[0], x[1], x[2]);
+}
+
+void BondBCM::flush_log()
+{
+  if (fp) fflush(fp);
+}
+
+void BondBCM::write_restart(FILE *fpr)
+{
+  const int n = atom->nbondtypes;
+  fwrite(&ct[1], sizeof(double), n, fpr);
+  fwrite(&cs[1], sizeof(double), n, fpr);
+  fwrite(&law[1], sizeof(int), n, fpr);
+  fwrite(&breakable[1], sizeof(int), n, fpr);
+  bigint counts[3] = {nb0, lost_tension, lost_shear};
+  fwrite(counts, sizeof(bigint), 3, fpr);
+}
+
+void BondBCM::read_restart(FILE *fpr)
+{
+  allocate();
+  const int n = atom->nbondtypes;
+  bigint counts[3];
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &ct[1], sizeof(double), n, fpr, nullptr, error);
+    utils::sfread(FLERR, &cs[1], sizeof(double), n, fpr, nullptr, error);
+    utils::sfread(FLERR, &law[1], sizeof(int), n, fpr, nullptr, error);
+    utils::sfread(FLERR, &breakable[1], sizeof(int), n, fpr, nullptr, error);
+    utils::sfread(FLERR, counts, sizeof(bigint), 3, fpr, nullptr, error);
+  }
+  MPI_Bcast(&ct[1], n, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&cs[1], n, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&law[1], n, MPI_INT, 0, world);
+  MPI_Bcast(&breakable[1], n, MPI_INT, 0, world);
+  MPI_Bcast(counts, 3, MPI_LMP_BIGINT, 0, world);
+  nb0 = counts[0], lost_tension = counts[1], lost_shear = counts[2];
+  for (int i = 1; i <= n; i++) setflag[i] = 1;
+}
+
+void BondBCM::write_data(FILE *fpd)
+{
+  for (int i = 1; i <= atom->nbondtypes; i++)
+    utils::print(fpd, "{} {:.10g} {:.10g} law {}{}\n", i, ct[i], cs[i], law[i] == TRESCA ? "tresca" : "mohr",
+                 breakable[i] ? "" : " unbreakable");
+}
+
+void *BondBCM::extract(const char *str, int &dim)
+{
+  dim = 1;
+  if (strcmp(str, "ct") == 0) return (void *) ct;
+  if (strcmp(str, "cs") == 0) return (void *) cs;
+  return nullptr;
+}
