@@ -356,7 +356,8 @@ void FixBCMNSCD::setup_bodies()
       scale[1] = std::max(scale[1], -atom->rmass[i]);
     }
   MPI_Allreduce(scale, scale_all, 2, MPI_DOUBLE, MPI_MAX, world);
-  du_ext = scale_all[0];
+  // ... or, with no external force at all, a velocity of 1e-9 cell radii per step
+  du_ext = std::max(scale_all[0], 1.0e-9 * cutoff / h);
   m_min = -scale_all[1];
 
   // ghosts get the owners' free velocities

@@ -1,0 +1,270 @@
+// bond_style bcm with fix bcm/nscd: bonded cubes break at C_t S in tension and C_s S in shear,
+// for any strength scale; broken bonds never come back, are counted and logged, and restarts
+// keep them; a 10-cell grain crushed between plates breaks at a force proportional to C_t.
+#include "atom.h"
+#include "fix.h"
+#include "input.h"
+#include "lammps.h"
+#include "modify.h"
+#include "variable.h"
+
+#include "core/primitives.h"
+
+#include "testing/core.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mpi.h>
+#include <sstream>
+
+using namespace LAMMPS_NS;
+
+bool verbose = false;
+
+namespace {
+
+// unit cubes (mass 1) centred at (x_k, 0, 0), x_k = k - (n-1)/2, neighbours bonded through
+// their shared x faces; one grain
+void write_row(const std::string &file, int n)
+{
+  const bcm::Polyhedron c = bcm::make_box(1, 1, 1);    // faces: -z +z -y +y -x +x
+  std::ofstream out(file);
+  out << "bonded cubes\n\n"
+      << n << " atoms\n1 atom types\n" << n << " bodies\n" << n - 1 << " bonds\n1 bond types\n\n"
+      << "-10 10 xlo xhi\n-10 10 ylo yhi\n-10 10 zlo zhi\n\nMasses\n\n1 1.0\n\nAtoms # hybrid\n\n";
+  for (int k = 0; k < n; ++k) out << fmt::format("{} 1 {} 0 0 1 1.0 1\n", k + 1, k - 0.5 * (n - 1));
+  out << "\nBonds\n\n";
+  for (int k = 1; k < n; ++k) out << k << " 1 " << k << " " << k + 1 << "\n";
+  out << "\nBodies\n\n";
+  int nint = 2 + 2 * int(c.faces.size());
+  for (const auto &f : c.faces) nint += int(f.size());
+  for (int k = 0; k < n; ++k) {
+    out << k + 1 << " " << nint << " 24\n8 6 4 4 4 4 4 4\n";
+    for (const auto &f : c.faces)
+      for (int v : f) out << v + 1 << " ";
+    const int left = k > 0 ? k : 0, right = k + 1 < n ? k + 2 : 0;
+    out << "\n0 0 0 0 " << left << " " << right << "\n";
+    for (const auto &v : c.vertices) out << fmt::format("{} {} {}\n", v.x(), v.y(), v.z());
+  }
+}
+
+const std::string style = "units lj\n"
+                          "atom_style hybrid body bcm/cell bond\n"
+                          "atom_modify map array\n"
+                          "boundary f f f\n"
+                          "comm_modify vel yes\n"
+                          "special_bonds lj 1 1 1 coul 1 1 1\n"
+                          "bond_style bcm\n";
+
+}    // namespace
+
+class BondBCMTest : public LAMMPSTest {
+ protected:
+  int me = 0, nprocs = 1;
+  std::string prefix;
+  void InitSystem() override
+  {
+    MPI_Comm_rank(MPI_COMM_WORLD, &me);
+    MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
+    prefix = fmt::format("bond_bcm_np{}_", nprocs);
+  }
+  void run(const std::string &lines)
+  {
+    HIDE_OUTPUT([&] {
+      std::istringstream in(lines);
+      std::string line;
+      while (std::getline(in, line)) command(line);
+    });
+  }
+  double eq(const std::string &expr) { return lmp->input->variable->compute_equal(expr); }
+  void row(int n, const std::string &coeff)
+  {
+    const std::string file = prefix + "row.data";
+    if (me == 0) write_row(file, n);
+    MPI_Barrier(MPI_COMM_WORLD);
+    run(style + "read_data " + file + "\nbond_coeff " + coeff + "\ncompute cb all bcm/bonds");
+  }
+  // ramp the forces until the first bond breaks; returns the force scale F at that step
+  double ramp_until_break(int maxsteps)
+  {
+    for (int k = 0; k < maxsteps; ++k) {
+      run("run 1 post no");
+      if (eq("c_cb[3]") + eq("c_cb[4]") > 0) return eq("v_F");
+    }
+    return -1.0;
+  }
+};
+
+TEST_F(BondBCMTest, PairBreaksInTensionAtCtS)
+{
+  for (double ct : {0.1, 1.0, 10.0}) {
+    run("clear");
+    row(2, fmt::format("1 {} {}", ct, 2 * ct));
+    // equal and opposite pulls through the centres, F = rate * time
+    const double rate = 0.001 * ct;
+    run(fmt::format("variable F equal {}*step\nvariable mF equal -v_F\n"
+                    "group one id 1\ngroup two id 2\n"
+                    "fix p1 one addforce v_mF 0 0\nfix p2 two addforce v_F 0 0\n"
+                    "fix nscd all bcm/nscd tol 1e-6\ntimestep 0.01",
+                    rate));
+    const double fbreak = ramp_until_break(2000);
+    ASSERT_GT(fbreak, 0.0);
+    // S = 1: breaks in the first step whose force reaches C_t S
+    EXPECT_GE(fbreak / ct, 1.0 - 1e-6) << ct;
+    EXPECT_LE(fbreak / ct, 1.0 + 2 * rate / ct) << ct;
+    EXPECT_EQ(eq("c_cb[3]"), 1.0);    // tension
+    EXPECT_EQ(eq("c_cb[4]"), 0.0);
+    EXPECT_EQ(eq("c_cb[1]"), 1.0);    // N_b0
+    EXPECT_EQ(eq("c_cb[2]"), 0.0);    // none left
+    // never again: the cubes are pulled apart, the bond stays lost
+    run("run 30 post no");
+    EXPECT_EQ(eq("c_cb[3]") + eq("c_cb[4]"), 1.0);
+    EXPECT_EQ(eq("c_cb[2]"), 0.0);
+    EXPECT_GT(eq("vx[2]-vx[1]"), 0.0);
+  }
+}
+
+TEST_F(BondBCMTest, RowBreaksInShearAtCsS)
+{
+  // three cubes: the middle one pushed +y by F, the outer ones -y by F/2: each face carries a
+  // shear F/2 (moments cancel by symmetry); C_t = 2 C_s so that the points' tension stays below
+  // its cap
+  for (double cs : {0.1, 1.0, 10.0}) {
+    run("clear");
+    row(3, fmt::format("1 {} {}", 2 * cs, cs));
+    const double rate = 0.002 * cs;
+    run(fmt::format("variable F equal {}*step\nvariable hF equal -0.5*v_F\n"
+                    "group outer id 1 3\ngroup mid id 2\n"
+                    "fix p1 outer addforce 0 v_hF 0\nfix p2 mid addforce 0 v_F 0\n"
+                    "fix nscd all bcm/nscd tol 1e-6\ntimestep 0.01",
+                    rate));
+    const double fbreak = ramp_until_break(2000);
+    ASSERT_GT(fbreak, 0.0);
+    EXPECT_GE(0.5 * fbreak / cs, 1.0 - 1e-6) << cs;
+    EXPECT_LE(0.5 * fbreak / cs, 1.0 + 2 * rate / cs) << cs;
+    EXPECT_EQ(eq("c_cb[4]"), 2.0);    // both faces, in shear
+    EXPECT_EQ(eq("c_cb[3]"), 0.0);
+  }
+}
+
+TEST_F(BondBCMTest, BrokenFaceSlidesWithCoulombFriction)
+{
+  // after a shear break the faces are frictional contacts: pressed by P, the middle cube slides
+  // when the shear passes 2 mu P and accelerates at (F - 2 mu P) / m
+  row(3, "1 2.0 1.0");
+  const double mu = 0.4, P = 3.0;
+  run(fmt::format("variable F equal 4.0\nvariable hF equal -0.5*v_F\n"
+                  "group outer id 1 3\ngroup mid id 2\ngroup left id 1\ngroup right id 3\n"
+                  "fix p1 outer addforce 0 v_hF 0\nfix p2 mid addforce 0 v_F 0\n"
+                  "fix pl left addforce {} 0 0\nfix pr right addforce {} 0 0\n"
+                  "fix nscd all bcm/nscd mu {} tol 1e-8\ntimestep 0.01\nrun 1 post no",
+                  P, -P, mu));
+  EXPECT_EQ(eq("c_cb[4]"), 2.0);    // F/2 = 2 > C_s S = 1: both broke in shear at once
+  run("run 20 post no");
+  const double v1 = eq("vy[2]-vy[1]");
+  run("run 20 post no");
+  const double v2 = eq("vy[2]-vy[1]");
+  // relative acceleration (while the faces still overlap): middle (F - 2 mu P)/1, outer
+  // (-F/2 + mu P)/1
+  const double expect = (4.0 - 2 * mu * P) - (-2.0 + mu * P);
+  EXPECT_NEAR((v2 - v1) / 0.2 / expect, 1.0, 0.01);
+}
+
+TEST_F(BondBCMTest, RestartKeepsBrokenBondsAndCounters)
+{
+  row(3, "1 1.0 1.0");
+  const std::string file = prefix + "bonds.restart";
+  run("variable F equal 0.002*step\nvariable mF equal -v_F\ngroup one id 1\ngroup three id 3\n"
+      "fix p1 one addforce v_mF 0 0\nfix p3 three addforce v_F 0 0\n"
+      "fix nscd all bcm/nscd tol 1e-6\ntimestep 0.01\nrun 700 post no");
+  const double lost = eq("c_cb[3]") + eq("c_cb[4]");
+  EXPECT_GE(lost, 1.0);
+  run("write_restart " + file + "\nclear\nread_restart " + file +
+      "\ncomm_modify vel yes\nspecial_bonds lj 1 1 1 coul 1 1 1\ncompute cb all bcm/bonds\nrun 0 post no");
+  EXPECT_EQ(eq("c_cb[3]") + eq("c_cb[4]"), lost);
+  EXPECT_EQ(eq("c_cb[1]"), 2.0);
+  EXPECT_EQ(lmp->atom->nbonds, bigint(2 - lost));
+}
+
+TEST_F(BondBCMTest, GrainBetweenPlatesBreaksAtAForceProportionalToCt)
+{
+  // one grain of 10 cells, d = 1, between a fixed floor and a stress-controlled plate whose
+  // stress grows with time; rigid cells have no other force scale than C_t, so with the time step
+  // scaled as C_t^(-1/2) (the same inertial number) the run is similar and the peak plate force
+  // over C_t is the same number
+  double peak[2], lost[2];
+  const double cts[2] = {1.0, 3.0};
+  for (int k = 0; k < 2; ++k) {
+    run("clear\n" + style +
+        "region box block -2 2 -2 2 -2 3\n"
+        "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\n"
+        "mass 1 1.0\n"
+        "region mid block -0.6 0.6 -0.6 0.6 0.0 1.2\n"
+        "create_grains 1 mid 21 cells 10 disorder 0.25 diameter 1.0 spacing 1.2\n" +
+        fmt::format("bond_coeff 1 {} {}\n", cts[k], cts[k]) +
+        "compute cb all bcm/bonds\n"
+        // the plates touch the grain's highest and lowest vertices
+        "compute vert all body/local id 1 2 3\n"
+        "compute top all reduce max c_vert[4] inputs local\n"
+        "compute bot all reduce min c_vert[4] inputs local\n"
+        "thermo_style custom step c_top c_bot\nrun 0 post no\n"
+        "variable ztop equal c_top+1e-6\nvariable zbot equal c_bot-1e-6\n" +
+        fmt::format("variable sig equal {}*0.001*step\n", cts[k]) +
+        "fix nscd all bcm/nscd mu 0.4 tol 1e-4 alert 0.05 wall zlo fixed ${zbot} wmu 0.4 wall zhi stress ${ztop} v_sig "
+        "mass 1.0 wmu 0.4\n" +
+        fmt::format("timestep {:.17g}\n", 0.002 / std::sqrt(cts[k])) + "variable f equal f_nscd[14]\n");
+    const double mass0 = eq("mass(all)");
+    double fmax = 0.0;
+    for (int s = 0; s < 300; ++s) {
+      run("run 1 post no");
+      fmax = std::max(fmax, eq("v_f"));
+    }
+    peak[k] = fmax / cts[k];
+    lost[k] = eq("c_cb[3]") + eq("c_cb[4]");
+    if (me == 0)
+      std::fprintf(stderr, "[ grain ] C_t = %g: peak plate force %.6g, %g of %g bonds lost (%g in shear)\n", cts[k],
+                   fmax, lost[k], eq("c_cb[1]"), eq("c_cb[4]"));
+    EXPECT_GT(lost[k], 0.5 * eq("c_cb[1]"));    // crushed
+    EXPECT_NEAR(eq("mass(all)"), mass0, 1e-14 * mass0);    // rigid cells: the fragments keep the volume
+  }
+  EXPECT_NEAR(peak[1] / peak[0], 1.0, 0.05);
+  EXPECT_EQ(lost[0], lost[1]);
+}
+
+TEST_F(BondBCMTest, Errors)
+{
+  if (nprocs > 1) GTEST_SKIP() << "error tests run on one rank";
+  row(2, "1 1.0 1.0");
+  TEST_FAILURE(".*Fix bcm/nscd works with bond_style bcm only.*", {
+    command("uncompute cb");
+    command("bond_style zero");
+    command("bond_coeff *");
+    command("fix nscd all bcm/nscd");
+    command("run 0 post no");
+  });
+  command("unfix nscd");
+  command("bond_style bcm");
+  command("bond_coeff 1 1.0 1.0");
+  TEST_FAILURE(".*strengths must be positive.*", command("bond_coeff 1 -1 1"););
+  TEST_FAILURE(".*law must be tresca or mohr.*", command("bond_coeff 1 1 1 law weird"););
+  TEST_FAILURE(".*Unknown bond_style bcm coefficient keyword.*", command("bond_coeff 1 1 1 colour"););
+  TEST_FAILURE(".*Incorrect args for bond_style bcm.*", command("bond_coeff 1 1"););
+  command("clear");
+  command("newton on off");
+  TEST_FAILURE(".*requires newton_bond on.*", {
+    run(style + "read_data " + prefix + "row.data\nbond_coeff 1 1 1\nfix nscd all bcm/nscd\nrun 0 post no");
+  });
+}
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleMock(&argc, argv);
+  if ((argc > 1) && (strcmp(argv[1], "-v") == 0)) verbose = true;
+  int rv = RUN_ALL_TESTS();
+  MPI_Finalize();
+  return rv;
+}
