@@ -588,9 +588,17 @@ void FixBCMNSCD::break_bonds()
       const int i = atom->map(t);
       if (i < 0 || i >= atom->nlocal) continue;
       const tagint other = t == ta ? tb : ta;
-      // the bond itself: type 0 is a broken bond for LAMMPS (not written to data files)
-      for (int k = 0; k < atom->num_bond[i]; k++)
-        if (atom->bond_atom[i][k] == other) atom->bond_type[i][k] = 0;
+      // the bond itself leaves the topology (a broken bond kept with type 0 would still need
+      // its partner as a ghost when the fragments fly apart)
+      for (int k = 0; k < atom->num_bond[i];) {
+        if (atom->bond_atom[i][k] != other) {
+          k++;
+          continue;
+        }
+        const int last = --atom->num_bond[i];
+        atom->bond_atom[i][k] = atom->bond_atom[i][last];
+        atom->bond_type[i][k] = atom->bond_type[i][last];
+      }
       // the 1-2 special partner
       tagint *sp = atom->special[i];
       int &n12 = atom->nspecial[i][0];

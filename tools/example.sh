@@ -1,17 +1,32 @@
 #!/usr/bin/env bash
 # Set up, build and run the examples on 2 MPI ranks; outputs land in each example's folder:
-#   examples/cells   read/write a data file of cells, cells.png
-#   examples/grains  create_grains: 1 grain and 20 grains as VTK files and PNG pictures
+#   examples/cells      read/write a data file of cells, cells.png
+#   examples/grains     create_grains: 1 grain and 20 grains as VTK files and PNG pictures
+#   examples/diametral  one grain of 10 bonded cells crushed between plates: force.txt,
+#                       force.png (plate force and lost bonds vs time), fragments.*.vtk
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 lmp=$("$top/tools/build.sh" | tail -n 1)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+py=/usr/bin/python3
+
 cd "$top/examples/cells"
 mpirun -np 2 "$lmp" -in in.cells -log log.cells
 echo "example: outputs in $top/examples/cells (cells.png, cells.out.data, cells.restart, cells.dump)"
+
 cd "$top/examples/grains"
 mpirun -np 2 "$lmp" -in in.grains -log log.grains
-/usr/bin/python3 "$top/tools/bcm_render.py" grain1.vtk grain1_exploded.png --explode 0.6 \
+$py "$top/tools/bcm_render.py" grain1.vtk grain1_exploded.png --explode 0.6 \
   --title "one grain, 10 cells (exploded view)"
-/usr/bin/python3 "$top/tools/bcm_render.py" grains20.vtk grains20.png --title "20 grains of 10 cells"
+$py "$top/tools/bcm_render.py" grains20.vtk grains20.png --title "20 grains of 10 cells"
 echo "example: outputs in $top/examples/grains (grain1.vtk, grains20.vtk, grains20.data, *.png)"
+
+cd "$top/examples/diametral"
+mpirun -np 2 "$lmp" -in in.diametral -log log.diametral
+$py "$top/tools/plot_columns.py" force.txt force.png '1*1e3' 3 --xlabel "time (ms)" \
+  --ylabel "plate force (N)" --title "diametral compression, C_t = C_s = 1 MPa"
+$py "$top/tools/plot_columns.py" force.txt bonds.png '1*1e3' 4 5 --xlabel "time (ms)" \
+  --ylabel "bonds lost" --labels tension shear
+last=$(ls fragments.*.vtk | sort -t. -k2 -n | tail -n 1)
+$py "$top/tools/bcm_render.py" "$last" fragments.png --title "fragments ($last)"
+echo "example: outputs in $top/examples/diametral (force.txt, force.png, bonds.png, broken.txt, fragments.*.vtk)"

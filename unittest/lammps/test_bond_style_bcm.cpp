@@ -254,9 +254,8 @@ TEST_F(BondBCMTest, Errors)
   TEST_FAILURE(".*Incorrect args for bond_style bcm.*", command("bond_coeff 1 1"););
   command("clear");
   command("newton on off");
-  TEST_FAILURE(".*requires newton_bond on.*", {
-    run(style + "read_data " + prefix + "row.data\nbond_coeff 1 1 1\nfix nscd all bcm/nscd\nrun 0 post no");
-  });
+  run(style + "read_data " + prefix + "row.data\nbond_coeff 1 1 1\nfix nscd all bcm/nscd");
+  TEST_FAILURE(".*requires newton_bond on.*", command("run 0 post no"););
 }
 
 int main(int argc, char **argv)
