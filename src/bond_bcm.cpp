@@ -10,6 +10,9 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "neighbor.h"
+
+#include <algorithm>
 
 #include <cstring>
 
@@ -103,6 +106,13 @@ void BondBCM::init_style()
   if (!force->newton_bond)
     error->all(FLERR, "Bond_style bcm requires newton_bond on: each bond is decided by one rank");
   if (nb0 < 0) nb0 = atom->nbonds;    // the bonds of the sample when it is first run
+  // a bond's partner must be a ghost wherever the bond is: the bonded cells' centroids are
+  // at most two cell radii apart (no pair style sets the ghost cutoff otherwise)
+  double rmax = 0.0, rmax_all;
+  for (int i = 0; i < atom->nlocal; i++) rmax = std::max(rmax, atom->radius[i]);
+  MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double need = 2.0 * rmax_all + neighbor->skin;
+  if (comm->cutghostuser < need) comm->cutghostuser = need;
 }
 
 // forces come from fix bcm/nscd

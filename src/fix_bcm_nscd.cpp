@@ -760,7 +760,10 @@ void FixBCMNSCD::post_force(int)
       MPI_Allreduce(s, sa, 6, MPI_DOUBLE, MPI_SUM, world);
       bcm::QuadSums qa;
       qa.n = sa[0], qa.wr2 = sa[1], qa.du2 = sa[2], qa.du2r2 = sa[3], qa.wrr = sa[4], qa.dur = sa[5];
-      const bcm::QuadNorm norm = bcm::quad_norm(qa, tol, du_ext, du_ext * du_ext * m_min);
+      // floors a thousandth of what the external forces give in a step: they only matter
+      // when the contacts carry (almost) nothing
+      const double uf = 1e-3 * du_ext;
+      const bcm::QuadNorm norm = bcm::quad_norm(qa, tol, uf, uf * uf * m_min);
       residual = norm.residual(tol);
       converged = norm.converged;
     }

@@ -4,7 +4,7 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 file(GLOB BCM_LAMMPS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${BCM_LAMMPS_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(bcm_${name} ${src})
+  add_executable(bcm_${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   target_include_directories(bcm_${name} PRIVATE ${BCM_LAMMPS_ROOT}/unittest ${BCM_SOURCE_DIR}
                              ${BCM_LAMMPS_ROOT}/src ${CMAKE_BINARY_DIR}/lammps/styles)
   target_link_libraries(bcm_${name} PRIVATE lammps bcm_core GTest::gmock)

@@ -12,6 +12,7 @@
 #include "core/mass_properties.h"
 #include "core/primitives.h"
 
+#include "bcm_testing.h"
 #include "testing/core.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -26,7 +27,7 @@
 
 using namespace LAMMPS_NS;
 
-bool verbose = false;
+extern bool verbose;    // main.cpp
 
 namespace {
 
@@ -128,16 +129,9 @@ struct CellState {
 
 }    // namespace
 
-class BCMCellTest : public LAMMPSTest {
+class BCMCellTest : public bcm_testing::Test {
  protected:
-  int me = 0, nprocs = 1;
-  std::string prefix;
-  void InitSystem() override
-  {
-    MPI_Comm_rank(MPI_COMM_WORLD, &me);
-    MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
-    prefix = fmt::format("bcm_cell_np{}_", nprocs);
-  }
+  const char *name() const override { return "bcm_cell"; }
 
   void setup_style()
   {
@@ -177,12 +171,7 @@ class BCMCellTest : public LAMMPSTest {
       buf.push_back(atom->num_bond[i]);
       for (int k = 0; k < atom->num_bond[i]; ++k) buf.push_back(atom->bond_atom[i][k]);
     }
-    int n = int(buf.size());
-    std::vector<int> counts(nprocs), displs(nprocs, 0);
-    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    for (int p = 1; p < nprocs; ++p) displs[p] = displs[p - 1] + counts[p - 1];
-    std::vector<double> all(displs.back() + counts.back());
-    MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    const std::vector<double> all = bcm_testing::allgather(buf, MPI_COMM_WORLD);
     std::map<tagint, CellState> out;
     for (std::size_t m = 0; m < all.size();) {
       const tagint tag = tagint(all[m++]);
@@ -463,14 +452,4 @@ TEST_F(BCMCellErrorTest, BadStyleArgument)
 {
   if (nprocs > 1) GTEST_SKIP() << "error tests run on one rank";
   TEST_FAILURE("Nvmax must be at least 4", command("atom_style hybrid body bcm/cell 3 bond"););
-}
-
-int main(int argc, char **argv)
-{
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleMock(&argc, argv);
-  if ((argc > 1) && (strcmp(argv[1], "-v") == 0)) verbose = true;
-  int rv = RUN_ALL_TESTS();
-  MPI_Finalize();
-  return rv;
 }

@@ -10,6 +10,7 @@
 
 #include "core/primitives.h"
 
+#include "bcm_testing.h"
 #include "testing/core.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -22,7 +23,7 @@
 
 using namespace LAMMPS_NS;
 
-bool verbose = false;
+extern bool verbose;    // main.cpp
 
 namespace {
 
@@ -61,24 +62,9 @@ const std::string style = "units lj\n"
 
 }    // namespace
 
-class BondBCMTest : public LAMMPSTest {
+class BondBCMTest : public bcm_testing::Test {
  protected:
-  int me = 0, nprocs = 1;
-  std::string prefix;
-  void InitSystem() override
-  {
-    MPI_Comm_rank(MPI_COMM_WORLD, &me);
-    MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
-    prefix = fmt::format("bond_bcm_np{}_", nprocs);
-  }
-  void run(const std::string &lines)
-  {
-    HIDE_OUTPUT([&] {
-      std::istringstream in(lines);
-      std::string line;
-      while (std::getline(in, line)) command(line);
-    });
-  }
+  const char *name() const override { return "bond_bcm"; }
   double eq(const std::string &expr) { return lmp->input->variable->compute_equal(expr); }
   void row(int n, const std::string &coeff)
   {
@@ -256,14 +242,4 @@ TEST_F(BondBCMTest, Errors)
   command("newton on off");
   run(style + "read_data " + prefix + "row.data\nbond_coeff 1 1 1\nfix nscd all bcm/nscd");
   TEST_FAILURE(".*requires newton_bond on.*", command("run 0 post no"););
-}
-
-int main(int argc, char **argv)
-{
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleMock(&argc, argv);
-  if ((argc > 1) && (strcmp(argv[1], "-v") == 0)) verbose = true;
-  int rv = RUN_ALL_TESTS();
-  MPI_Finalize();
-  return rv;
 }

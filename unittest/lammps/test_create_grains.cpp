@@ -11,6 +11,7 @@
 #include "core/mass_properties.h"
 #include "core/polyhedron_check.h"
 
+#include "bcm_testing.h"
 #include "testing/core.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -25,7 +26,7 @@
 
 using namespace LAMMPS_NS;
 
-bool verbose = false;
+extern bool verbose;    // main.cpp
 
 namespace {
 
@@ -71,14 +72,7 @@ std::map<tagint, CellState> gather(LAMMPS *lmp, MPI_Comm comm)
     buf.push_back(atom->num_bond[i]);
     for (int k = 0; k < atom->num_bond[i]; ++k) buf.push_back(atom->bond_atom[i][k]);
   }
-  int nprocs;
-  MPI_Comm_size(comm, &nprocs);
-  int n = int(buf.size());
-  std::vector<int> counts(nprocs), displs(nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int p = 1; p < nprocs; ++p) displs[p] = displs[p - 1] + counts[p - 1];
-  std::vector<double> all(displs.back() + counts.back());
-  MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  const std::vector<double> all = bcm_testing::allgather(buf, comm);
   std::map<tagint, CellState> out;
   for (std::size_t m = 0; m < all.size();) {
     const tagint tag = tagint(all[m++]);
@@ -121,24 +115,9 @@ const std::string setup = "units lj\n"
 
 }    // namespace
 
-class CreateGrainsTest : public LAMMPSTest {
+class CreateGrainsTest : public bcm_testing::Test {
  protected:
-  int me = 0, nprocs = 1;
-  std::string prefix;
-  void InitSystem() override
-  {
-    MPI_Comm_rank(MPI_COMM_WORLD, &me);
-    MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
-    prefix = fmt::format("create_grains_np{}_", nprocs);
-  }
-  void run(const std::string &lines)
-  {
-    HIDE_OUTPUT([&] {
-      std::istringstream in(lines);
-      std::string line;
-      while (std::getline(in, line)) command(line);
-    });
-  }
+  const char *name() const override { return "create_grains"; }
   std::map<tagint, CellState> sample() { return gather(lmp, MPI_COMM_WORLD); }
 };
 
@@ -325,14 +304,4 @@ TEST_F(CreateGrainsTest, Errors)
                command("create_grains 1 box 1 shape " + prefix + "dent.bcmshape diameter 1"););
   TEST_FAILURE(".*Cannot open create_grains shape file.*",
                command("create_grains 1 box 1 shape no-such-file diameter 1"););
-}
-
-int main(int argc, char **argv)
-{
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleMock(&argc, argv);
-  if ((argc > 1) && (strcmp(argv[1], "-v") == 0)) verbose = true;
-  int rv = RUN_ALL_TESTS();
-  MPI_Finalize();
-  return rv;
 }

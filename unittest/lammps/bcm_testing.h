@@ -1,0 +1,53 @@
+// Helpers shared by the BCM tests that run through LAMMPS.
+#ifndef BCM_TESTING_H
+#define BCM_TESTING_H
+
+#include "testing/core.h"
+
+#include <mpi.h>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace bcm_testing {
+
+// LAMMPSTest with this rank and the rank count, a file-name prefix per rank count (ctest runs
+// each program on 1 and on 2 ranks in the same folder) and run() for several input lines
+class Test : public LAMMPSTest {
+ protected:
+  int me = 0, nprocs = 1;
+  std::string prefix;
+  virtual const char *name() const = 0;
+  void InitSystem() override
+  {
+    MPI_Comm_rank(MPI_COMM_WORLD, &me);
+    MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
+    prefix = std::string(name()) + "_np" + std::to_string(nprocs) + "_";
+  }
+  void run(const std::string &lines)
+  {
+    HIDE_OUTPUT([&] {
+      std::istringstream in(lines);
+      std::string line;
+      while (std::getline(in, line)) command(line);
+    });
+  }
+};
+
+// every rank's values, concatenated in rank order, on every rank of comm
+inline std::vector<double> allgather(const std::vector<double> &mine, MPI_Comm comm)
+{
+  int nprocs;
+  MPI_Comm_size(comm, &nprocs);
+  int n = int(mine.size());
+  std::vector<int> counts(nprocs), displs(nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int p = 1; p < nprocs; ++p) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<double> all(displs.back() + counts.back());
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  return all;
+}
+
+}    // namespace bcm_testing
+
+#endif
