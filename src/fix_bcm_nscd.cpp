@@ -42,6 +42,7 @@ namespace {
 enum { FIXED, VELOCITY_WALL, STRESS };
 enum { FORWARD, ALTERNATE, RANDOM };
 constexpr int NHIST = 7;    // doubles per history entry
+constexpr double BOND_DRIFT_GAIN = 0.2;    // signed-gap correction of bond points (physics.md O11)
 constexpr int NVECTOR_BASE = 8;
 
 Quat quat_of(const double *q) { return Quat(q[0], q[1], q[2], q[3]); }
@@ -414,7 +415,9 @@ void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int o
       c.cap_n = bp->cap_n;
       c.cap_t = bp->cap_t;
       c.bond = bp->index;
-      c.shift = m.points[k].gap / h;
+      // a fifth of the drift per step: the full g/h feeds back on an unconverged step and
+      // can blow a glued cluster apart
+      c.shift = BOND_DRIFT_GAIN * m.points[k].gap / h;
     }
     c.W.setZero();
     // warm start from the owner's history: same partner, point within a tenth of the cell size
