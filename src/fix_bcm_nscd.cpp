@@ -415,9 +415,9 @@ void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int o
       c.cap_n = bp->cap_n;
       c.cap_t = bp->cap_t;
       c.bond = bp->index;
-      // a fifth of the drift per step: the full g/h feeds back on an unconverged step and
-      // can blow a glued cluster apart
-      c.shift = BOND_DRIFT_GAIN * m.points[k].gap / h;
+      // an opened face closes by a fifth of its gap per step; an overlap is not pushed apart
+      // (the full signed g/h, fed back through unconverged steps, blew glued grains apart)
+      c.shift = BOND_DRIFT_GAIN * std::max(0.0, m.points[k].gap) / h;
     }
     c.W.setZero();
     // warm start from the owner's history: same partner, point within a tenth of the cell size
