@@ -65,6 +65,7 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
   order_style = ALTERNATE;
   seed = 12345;
   mu_default = 0.4;
+  regularize = 0.05;
   const int nt = atom->ntypes;
   std::vector<std::tuple<int, int, int, int, double>> mu_pairs;
 
@@ -116,6 +117,11 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
       need(1);
       alert = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(alert > 0.0)) error->all(FLERR, "Fix bcm/nscd alert distance must be positive, got {}", alert);
+      iarg += 2;
+    } else if (key == "regularize") {
+      need(1);
+      regularize = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(regularize >= 0.0)) error->all(FLERR, "Fix bcm/nscd regularize must be >= 0, got {}", regularize);
       iarg += 2;
     } else if (key == "mu") {
       need(1);
@@ -712,6 +718,10 @@ void FixBCMNSCD::post_force(int)
     const bcm::SolverBody &a = bodies[c.a], &b = bodies[c.b];
     c.W = bcm::delassus(c.frame, bcm::body_response(a.inv_mass, a.inv_inertia, c.ra),
                         bcm::body_response(b.inv_mass, b.inv_inertia, c.rb));
+    // a bond point is slightly compliant (LMGC90's "regul", algorithms.md §3.3): 4 glued points
+    // per face and ~28 faces per grain are hyperstatic, and unconverged sweeps of the rigid
+    // problem fed energy into dense packings of grains
+    if (c.law != bcm::SolverContact::COULOMB) c.W += regularize * (c.W.trace() / 3.0) * Mat3::Identity();
     c.Winv = c.W.inverse();
     const tagint ta = c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1);
     keys[k] = {ta, tag[c.b], int(k)};

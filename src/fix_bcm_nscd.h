@@ -63,6 +63,7 @@ class FixBCMNSCD : public Fix {
   double theta, tol, relax, alert;
   int max_sweeps, check_every, order_style, seed;
   double mu_default;
+  double regularize;    // compliance of bond points, relative to their Delassus diagonal
   std::vector<std::vector<double>> mu_type;    // per type pair, [1..ntypes]
   class BodyBCMCell *cells;
   class BondBCM *bond;    // bond_style bcm, or none
