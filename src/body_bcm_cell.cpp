@@ -438,3 +438,9 @@ std::vector<int> BodyBCMCell::face_neighbors(int ibonus) const
   for (int f = 0; f < nf; f++) k += iv[2 + f];
   return std::vector<int>(iv + k, iv + k + nf);
 }
+
+BodyBCMCell *BodyBCMCell::of(Atom *atom)
+{
+  auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
+  return avec ? dynamic_cast<BodyBCMCell *>(avec->bptr) : nullptr;
+}

@@ -43,6 +43,8 @@ class BodyBCMCell : public Body {
   int image(int, double, double, int *&, double **&) override;
 
   // --- access for the BCM commands, fixes and computes ---
+  // the bcm/cell body style of the atom style, or nullptr
+  static BodyBCMCell *of(class Atom *atom);
   int max_vertices() const { return nvmax; }
   bcm::Polyhedron body_shape(int ibonus) const;    // body frame, centroid at origin
   bcm::Polyhedron lab_shape(int ibonus) const;     // lab frame, at the atom's position

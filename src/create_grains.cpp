@@ -7,7 +7,6 @@
 
 #include "atom.h"
 #include "atom_vec.h"
-#include "atom_vec_body.h"
 #include "body_bcm_cell.h"
 #include "comm.h"
 #include "domain.h"
@@ -47,8 +46,7 @@ void CreateGrains::command(int narg, char **arg)
   if (domain->triclinic) error->all(FLERR, "Create_grains does not support triclinic boxes");
   if (narg < 3) utils::missing_cmd_args(FLERR, "create_grains", error);
 
-  auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
-  auto *cells = avec ? dynamic_cast<BodyBCMCell *>(avec->bptr) : nullptr;
+  auto *cells = BodyBCMCell::of(atom);
   if (!cells) error->all(FLERR, "Create_grains requires atom_style hybrid body bcm/cell ... bond");
   if (!atom->molecule_flag) error->all(FLERR, "Create_grains requires an atom style with molecule IDs");
 

@@ -6,7 +6,6 @@
 #include "dump_bcm_vtk.h"
 
 #include "atom.h"
-#include "atom_vec_body.h"
 #include "body_bcm_cell.h"
 #include "comm.h"
 #include "error.h"
@@ -25,8 +24,7 @@ DumpBCMVTK::DumpBCMVTK(LAMMPS *lmp, int narg, char **arg) : Dump(lmp, narg, arg)
 
 void DumpBCMVTK::init_style()
 {
-  auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
-  cells = avec ? dynamic_cast<BodyBCMCell *>(avec->bptr) : nullptr;
+  cells = BodyBCMCell::of(atom);
   if (!cells) error->all(FLERR, "Dump bcm/vtk requires atom_style hybrid body bcm/cell");
 }
 

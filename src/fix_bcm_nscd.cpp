@@ -226,8 +226,7 @@ int FixBCMNSCD::setmask()
 
 void FixBCMNSCD::init()
 {
-  auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
-  cells = avec ? dynamic_cast<BodyBCMCell *>(avec->bptr) : nullptr;
+  cells = BodyBCMCell::of(atom);
   if (!cells) error->all(FLERR, "Fix bcm/nscd requires atom_style hybrid body bcm/cell ... bond");
   if (domain->dimension != 3) error->all(FLERR, "Fix bcm/nscd requires a 3d simulation");
   if (!comm->ghost_velocity) error->all(FLERR, "Fix bcm/nscd requires ghost velocities: use comm_modify vel yes");
@@ -322,13 +321,12 @@ void FixBCMNSCD::setup_bodies()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const double h = update->dt;
-  auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
+  const AtomVecBody *avec = cells->avec;
   bodies.assign(nall + walls.size(), bcm::SolverBody());
   inv_mass0.assign(nall + walls.size(), Mat3::Zero());
   inv_inertia0.assign(nall + walls.size(), Mat3::Zero());
   xm.assign(nall, Vec3::Zero());
   qm.assign(nall, Quat::Identity());
-  vold.assign(nall, Vec3::Zero());
   vstart.assign(nall + walls.size(), Vec3::Zero());
   wstart.assign(nall + walls.size(), Vec3::Zero());
   mult.assign(nall, 0.0);
@@ -345,7 +343,6 @@ void FixBCMNSCD::setup_bodies()
     // predicted configuration q_m = q + (1 - theta) h u (physics.md §1.3)
     xm[i] = vec_of(atom->x[i]) + (1.0 - theta) * h * v;
     qm[i] = bcm::rotated(q, w, (1.0 - theta) * h);
-    vold[i] = v;
     inv_mass0[i] = Mat3::Identity() / atom->rmass[i];
     inv_inertia0[i] = bcm::world_inverse_inertia(qm[i], moments);
     if (i < nlocal) {
@@ -533,7 +530,7 @@ void FixBCMNSCD::detect_bonds()
     const int np = bcm::reduce_to_four(pts.data(), int(pts.size()), n);
     m.npoints = np;
     for (int k = 0; k < np; k++) m.points[k] = pts[k];
-    const double area = bcm::face_area(cells->body_shape(atom->body[a]), fa);
+    const double area = A.area[fa];
     BondInfo info;
     info.a = a, info.b = b, info.type = type, info.area = area, info.n = n;
     info.center = Vec3::Zero();
@@ -637,7 +634,6 @@ void FixBCMNSCD::break_bonds()
 namespace {
 struct ContactKey {
   tagint lo, hi;
-  int k;
 };
 }    // namespace
 
@@ -724,7 +720,7 @@ void FixBCMNSCD::post_force(int)
     if (c.law != bcm::SolverContact::COULOMB) c.W += regularize * (c.W.trace() / 3.0) * Mat3::Identity();
     c.Winv = c.W.inverse();
     const tagint ta = c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1);
-    keys[k] = {ta, tag[c.b], int(k)};
+    keys[k] = {ta, tag[c.b]};
   }
   std::vector<int> order(contacts.size());
   std::iota(order.begin(), order.end(), 0);
@@ -791,7 +787,7 @@ void FixBCMNSCD::post_force(int)
   last_residual = residual;
 
   // the new velocities; L = I_m w
-  auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
+  const AtomVecBody *avec = cells->avec;
   for (int i = 0; i < nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
     const auto &bonus = avec->bonus[atom->body[i]];
@@ -842,7 +838,7 @@ void FixBCMNSCD::post_force(int)
 void FixBCMNSCD::final_integrate()
 {
   const double h = update->dt;
-  auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
+  AtomVecBody *avec = cells->avec;
   // q^{k+1} = q_m + h theta u^{k+1}
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;

@@ -86,7 +86,7 @@ class FixBCMNSCD : public Fix {
   // --- per step
   std::vector<bcm::SolverBody> bodies;    // owned + ghost cells, then walls
   std::vector<bcm::Mat3> inv_mass0, inv_inertia0;
-  std::vector<bcm::Vec3> xm, vstart, wstart, vold;
+  std::vector<bcm::Vec3> xm, vstart, wstart;
   std::vector<bcm::Quat> qm;
   std::vector<double> mult;
   std::vector<bcm::SolverContact> contacts;

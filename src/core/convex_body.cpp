@@ -16,10 +16,13 @@ ConvexBody convex_body(const Polyhedron &p, const Vec3 &center)
   const int nf = int(p.faces.size());
   c.normal.resize(nf);
   c.offset.resize(nf);
+  c.area.resize(nf);
   // directed edges sorted by (min, max) vertex: each undirected edge appears twice, once per face
   std::vector<std::array<int, 4>> half;    // lo, hi, face, 1 if it runs lo->hi
   for (int f = 0; f < nf; ++f) {
-    c.normal[f] = face_normal(p, f);
+    const Vec3 a = face_area_vector(p, f);
+    c.area[f] = a.norm();
+    c.normal[f] = a / c.area[f];
     c.offset[f] = c.normal[f].dot(face_center(p, f));
     const auto &fv = p.faces[f];
     for (std::size_t k = 0; k < fv.size(); ++k) {

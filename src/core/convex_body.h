@@ -16,6 +16,7 @@ struct ConvexBody {
   std::vector<std::vector<int>> faces;
   std::vector<Vec3> normal;      // outward unit normal per face
   std::vector<double> offset;    // plane: normal . x = offset
+  std::vector<double> area;      // per face
   std::vector<Edge> edges;
   Vec3 center = Vec3::Zero();    // centroid (a point inside)
   double radius = 0.0;           // bounding radius about center

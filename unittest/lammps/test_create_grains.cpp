@@ -41,17 +41,11 @@ struct CellState {
   std::set<tagint> partners;
 };
 
-BodyBCMCell *cell_style(LAMMPS *lmp)
-{
-  auto *avec = dynamic_cast<AtomVecBody *>(lmp->atom->style_match("body"));
-  return avec ? dynamic_cast<BodyBCMCell *>(avec->bptr) : nullptr;
-}
-
 // every cell of every rank of `comm`, on all of them
 std::map<tagint, CellState> gather(LAMMPS *lmp, MPI_Comm comm)
 {
   Atom *atom = lmp->atom;
-  BodyBCMCell *cells = cell_style(lmp);
+  BodyBCMCell *cells = BodyBCMCell::of(lmp->atom);
   std::vector<double> buf;
   for (int i = 0; i < atom->nlocal; ++i) {
     const bcm::Polyhedron p = cells->lab_shape(atom->body[i]);
