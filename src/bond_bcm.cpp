@@ -6,11 +6,13 @@
 #include "bond_bcm.h"
 
 #include "atom.h"
+#include "body_bcm_cell.h"
 #include "comm.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
 #include "neighbor.h"
+#include "update.h"
 
 #include <algorithm>
 
@@ -103,6 +105,8 @@ void BondBCM::coeff(int narg, char **arg)
 
 void BondBCM::init_style()
 {
+  if (!BodyBCMCell::of(atom))
+    error->all(FLERR, "Bond_style bcm requires atom_style hybrid body bcm/cell ... bond: a bond is a face of two cells");
   if (!force->newton_bond)
     error->all(FLERR, "Bond_style bcm requires newton_bond on: each bond is decided by one rank");
   if (nb0 < 0) nb0 = atom->nbonds;    // the bonds of the sample when it is first run
@@ -127,15 +131,91 @@ double BondBCM::single(int, double, int, int, double &fforce)
   return 0.0;
 }
 
-void BondBCM::log_broken(bigint step, tagint a, tagint b, tagint grain, int mode, double fn, double ft,
-                         const double *x)
+BondBCM::PointLaw BondBCM::point_law(int type, double area, int npoints, double h) const
 {
-  if (fp) utils::print(fp, "{} {} {} {} {} {:.8g} {:.8g} {:.10g} {:.10g} {:.10g}\n", step, a, b, grain, mode, fn, ft, x[0], x[1], x[2]);
+  PointLaw p;
+  p.law = !breakable[type] ? bcm::SolverContact::GLUED
+      : law[type] == TRESCA ? bcm::SolverContact::TRESCA : bcm::SolverContact::MOHR;
+  p.cap_n = ct[type] * area / npoints * h;
+  p.cap_t = cs[type] * area / npoints * h;
+  return p;
 }
 
-void BondBCM::flush_log()
+int BondBCM::failure(int type, double area, double fn, double ft, bool capped) const
 {
+  if (!breakable[type]) return INTACT;
+  constexpr double EPS = 1.0e-6;    // a force at its cap reaches it to the solver's rounding
+  const double rt = -fn / (ct[type] * area), rs = ft / (cs[type] * area);
+  const bool lost = law[type] == MOHR ? capped : (rt >= 1.0 - EPS || rs >= 1.0 - EPS);
+  if (!lost) return INTACT;
+  return rt >= rs ? TENSION : SHEAR;
+}
+
+bigint BondBCM::process_broken(const std::vector<Broken> &mine)
+{
+  constexpr int NB = 10;    // doubles per broken bond
+  std::vector<double> buf;
+  for (const auto &b : mine)
+    buf.insert(buf.end(), {double(b.a), double(b.b), double(b.grain), double(b.mode), b.fn, b.ft, b.x[0], b.x[1],
+                           b.x[2], 0.0});
+  int n = int(buf.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  const int total = displs.back() + counts.back();
+  if (total == 0) return 0;
+  std::vector<double> all(total);
+  MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
+
+  const tagint *tag = atom->tag;
+  for (int m = 0; m < total; m += NB) {
+    const tagint ta = tagint(all[m]), tb = tagint(all[m + 1]);
+    const int mode = int(all[m + 3]);
+    (mode == TENSION ? lost_tension : lost_shear)++;
+    if (fp)
+      utils::print(fp, "{} {} {} {} {} {:.8g} {:.8g} {:.10g} {:.10g} {:.10g}\n", update->ntimestep, ta, tb,
+                   tagint(all[m + 2]), mode, all[m + 4], all[m + 5], all[m + 6], all[m + 7], all[m + 8]);
+    for (const tagint t : {ta, tb}) {
+      const int i = atom->map(t);
+      if (i >= 0 && i < atom->nlocal) remove_bond(i, t == ta ? tb : ta);
+    }
+  }
+  // this step's bond list: the broken bonds take type 0 until the next reneighbouring
+  for (int nb = 0; nb < neighbor->nbondlist; nb++) {
+    const int i1 = neighbor->bondlist[nb][0], i2 = neighbor->bondlist[nb][1];
+    for (int m = 0; m < total; m += NB) {
+      const tagint ta = tagint(all[m]), tb = tagint(all[m + 1]);
+      if ((tag[i1] == ta && tag[i2] == tb) || (tag[i1] == tb && tag[i2] == ta)) neighbor->bondlist[nb][2] = 0;
+    }
+  }
+  atom->nbonds -= total / NB;
   if (fp) fflush(fp);
+  return total / NB;
+}
+
+// the bond of owned atom i with `other` leaves the topology (a broken bond kept with type 0
+// would still need its partner as a ghost when the fragments fly apart), and the pair its 1-2
+// special list
+void BondBCM::remove_bond(int i, tagint other)
+{
+  for (int k = 0; k < atom->num_bond[i];) {
+    if (atom->bond_atom[i][k] != other) {
+      k++;
+      continue;
+    }
+    const int last = --atom->num_bond[i];
+    atom->bond_atom[i][k] = atom->bond_atom[i][last];
+    atom->bond_type[i][k] = atom->bond_type[i][last];
+  }
+  tagint *sp = atom->special[i];
+  int &n12 = atom->nspecial[i][0];
+  for (int k = 0; k < n12; k++)
+    if (sp[k] == other) {
+      const int ntot = atom->nspecial[i][2];
+      for (int q = k; q + 1 < ntot; q++) sp[q] = sp[q + 1];
+      n12--, atom->nspecial[i][1]--, atom->nspecial[i][2]--;
+      break;
+    }
 }
 
 void BondBCM::write_restart(FILE *fpr)

@@ -14,14 +14,18 @@ BondStyle(bcm,BondBCM);
 
 #include "bond.h"
 
+#include "core/nlgs.h"
+
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
-// Cohesive face bonds between the cells of a grain: tensile strength C_t and shear strength
-// C_s (stress units), lost for good when the face's normal force reaches C_t S or its
-// tangential force C_s S. The style holds the coefficients, the counters and the log of broken
-// bonds; fix bcm/nscd solves the bonds in its Gauss-Seidel sweep and decides failure.
+// Cohesive face bonds between the cells of a grain (doc/Howto_bcm.rst, "Bonds"): tensile
+// strength C_t and shear strength C_s (stress units), lost for good when the face's normal
+// force reaches C_t S or its tangential force C_s S. The style owns the bond's rules: the law
+// of a face's points, the failure test, the removal of a broken bond from the topology, the
+// counters and the log. fix bcm/nscd solves the bonds in its Gauss-Seidel sweep.
 class BondBCM : public Bond {
  public:
   BondBCM(class LAMMPS *);
@@ -38,19 +42,41 @@ class BondBCM : public Bond {
   void *extract(const char *, int &) override;
 
   enum Law { TRESCA, MOHR };
-  enum Mode { TENSION = 1, SHEAR = 2 };
-  double *ct, *cs;      // per type
-  int *law, *breakable;
-  // counters: bonds at the first run, lost in tension, lost in shear (global)
-  bigint nb0, lost_tension, lost_shear;
-  // one broken bond: appended on rank 0 to the log file (if any)
-  void log_broken(bigint step, tagint a, tagint b, tagint grain, int mode, double fn, double ft, const double *x);
-  void flush_log();
+  enum Mode { INTACT = 0, TENSION = 1, SHEAR = 2 };
+
+  // the law of each of the npoints points of a face of type `type` and area `area`, with the
+  // impulse caps of a step h
+  struct PointLaw {
+    bcm::SolverContact::Law law;
+    double cap_n, cap_t;
+  };
+  PointLaw point_law(int type, double area, int npoints, double h) const;
+  // the failure mode of a face from its force: normal fn (> 0 compression), tangential ft;
+  // `capped`: a point hit its cap (mohr: slipped or opened)
+  int failure(int type, double area, double fn, double ft, bool capped) const;
+
+  struct Broken {
+    tagint a, b, grain;
+    int mode;
+    double fn, ft;
+    double x[3];    // face centroid
+  };
+  // this rank's broken bonds of the step: every rank removes all of them from its atoms and
+  // special lists, they are counted and logged; returns the number over all ranks
+  bigint process_broken(const std::vector<Broken> &mine);
+
+  bigint initial_bonds() const { return nb0; }
+  bigint lost_in_tension() const { return lost_tension; }
+  bigint lost_in_shear() const { return lost_shear; }
 
  private:
+  double *ct, *cs;    // per type
+  int *law, *breakable;
+  bigint nb0, lost_tension, lost_shear;    // bonds at the first run, lost in tension, in shear
   std::string logfile;
   FILE *fp;
   void allocate();
+  void remove_bond(int i, tagint other);
 };
 
 }    // namespace LAMMPS_NS

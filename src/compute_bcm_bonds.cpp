@@ -36,11 +36,11 @@ void ComputeBCMBonds::init()
 void ComputeBCMBonds::compute_vector()
 {
   invoked_vector = update->ntimestep;
-  const double nb0 = bond->nb0 > 0 ? double(bond->nb0) : 0.0;
+  const double nb0 = bond->initial_bonds() > 0 ? double(bond->initial_bonds()) : 0.0;
   vector[0] = nb0;
   vector[1] = double(atom->nbonds);
-  vector[2] = double(bond->lost_tension);
-  vector[3] = double(bond->lost_shear);
-  vector[4] = nb0 > 0 ? bond->lost_tension / nb0 : 0.0;
-  vector[5] = nb0 > 0 ? bond->lost_shear / nb0 : 0.0;
+  vector[2] = double(bond->lost_in_tension());
+  vector[3] = double(bond->lost_in_shear());
+  vector[4] = nb0 > 0 ? double(bond->lost_in_tension()) / nb0 : 0.0;
+  vector[5] = nb0 > 0 ? double(bond->lost_in_shear()) / nb0 : 0.0;
 }

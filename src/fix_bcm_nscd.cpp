@@ -3,29 +3,32 @@
    This software is distributed under the GNU General Public License.
 ------------------------------------------------------------------------- */
 
+// fix bcm/nscd: the keywords, the order of a step, detection of contacts and bond points,
+// outputs (doc/fix_bcm_nscd.rst; the model in doc/Howto_bcm.rst).
+
 #include "fix_bcm_nscd.h"
 
 #include "atom.h"
 #include "atom_vec_body.h"
+#include "bcm_rank_exchange.h"
+#include "bcm_walls.h"
 #include "body_bcm_cell.h"
 #include "bond_bcm.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_bcm_contact_history.h"
 #include "force.h"
-#include "input.h"
-#include "memory.h"
+#include "group.h"
 #include "modify.h"
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
 #include "update.h"
-#include "variable.h"
 
+#include "core/bond_face.h"
 #include "core/delassus.h"
-#include "core/polyhedron_contact.h"
-#include "core/random.h"
-#include "core/rigid_motion.h"
+#include "core/theta_scheme.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,11 +42,8 @@ using bcm::Quat;
 using bcm::Vec3;
 
 namespace {
-enum { FIXED, VELOCITY_WALL, STRESS };
-enum { FORWARD, ALTERNATE, RANDOM };
-constexpr int NHIST = 7;    // doubles per history entry
-constexpr double BOND_DRIFT_GAIN = 0.2;    // signed-gap correction of bond points (physics.md O11)
-constexpr int NVECTOR_BASE = 8;
+constexpr double BOND_DRIFT_GAIN = 0.2;    // fraction of an opened bond face closed per step
+constexpr int NVECTOR_BASE = 8;            // outputs before the walls'
 
 Quat quat_of(const double *q) { return Quat(q[0], q[1], q[2], q[3]); }
 Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
@@ -52,169 +52,102 @@ Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
 /* ---------------------------------------------------------------------- */
 
 FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), cells(nullptr), bond(nullptr), list(nullptr), cutoff(0.0), comm_mode(VELOCITY), last_sweeps(0),
-    last_contacts(0), last_points(0), last_residual(0.0), last_min_gap(0.0), du_ext(0.0), m_min(0.0), nonconverged(0), nsteps(0), total_sweeps(0),
-    total_point_sweeps(0), total_cells(0), time_detect(0.0), time_solve(0.0), warnings(0)
+    Fix(lmp, narg, arg), walls(new BCMWalls(lmp, "bcm/nscd")), history(nullptr), cells(nullptr), bond(nullptr),
+    list(nullptr), cutoff(0.0), last_sweeps(0), last_contacts(0), last_points(0), last_residual(0.0),
+    last_min_gap(0.0), nonconverged(0), nsteps(0), total_sweeps(0), total_point_sweeps(0), total_cells(0),
+    time_detect(0.0), time_solve(0.0), warnings(0)
 {
-  theta = 0.5;
-  tol = 1.0e-4;
-  relax = 1.0;
-  alert = -1.0;
-  max_sweeps = 1000;
-  check_every = 10;
-  order_style = ALTERNATE;
-  seed = 12345;
-  mu_default = 0.4;
-  regularize = 0.05;
+  Settings &s = settings;
   const int nt = atom->ntypes;
   std::vector<std::tuple<int, int, int, int, double>> mu_pairs;
 
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
-    auto need = [&](int n) {
-      if (iarg + n >= narg) utils::missing_cmd_args(FLERR, "fix bcm/nscd " + key, error);
+    auto value = [&](int k = 1) -> const char * {
+      if (iarg + k >= narg) utils::missing_cmd_args(FLERR, "fix bcm/nscd " + key, error);
+      return arg[iarg + k];
     };
     if (key == "theta") {
-      need(1);
-      theta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (theta < 0.5 || theta > 1.0) error->all(FLERR, "Fix bcm/nscd theta must be in [0.5, 1], got {}", theta);
-      iarg += 2;
+      s.theta = utils::numeric(FLERR, value(), false, lmp);
+      if (!(s.theta >= 0.5 && s.theta <= 1.0)) error->all(FLERR, "Fix bcm/nscd theta must be in [0.5, 1], got {}", s.theta);
     } else if (key == "tol") {
-      need(1);
-      tol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(tol > 0.0)) error->all(FLERR, "Fix bcm/nscd tol must be positive, got {}", tol);
-      iarg += 2;
+      s.nlgs.tol = utils::numeric(FLERR, value(), false, lmp);
+      if (!(s.nlgs.tol > 0.0)) error->all(FLERR, "Fix bcm/nscd tol must be positive, got {}", s.nlgs.tol);
     } else if (key == "sweeps") {
-      need(1);
-      max_sweeps = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (max_sweeps < 1) error->all(FLERR, "Fix bcm/nscd sweeps must be at least 1, got {}", max_sweeps);
-      iarg += 2;
+      s.nlgs.max_sweeps = utils::inumeric(FLERR, value(), false, lmp);
+      if (s.nlgs.max_sweeps < 1) error->all(FLERR, "Fix bcm/nscd sweeps must be at least 1, got {}", s.nlgs.max_sweeps);
     } else if (key == "check") {
-      need(1);
-      check_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (check_every < 1) error->all(FLERR, "Fix bcm/nscd check must be at least 1, got {}", check_every);
-      iarg += 2;
+      s.nlgs.check_every = utils::inumeric(FLERR, value(), false, lmp);
+      if (s.nlgs.check_every < 1) error->all(FLERR, "Fix bcm/nscd check must be at least 1, got {}", s.nlgs.check_every);
     } else if (key == "relax") {
-      need(1);
-      relax = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(relax > 0.0 && relax <= 1.0)) error->all(FLERR, "Fix bcm/nscd relax must be in (0, 1], got {}", relax);
-      iarg += 2;
+      s.nlgs.relax = utils::numeric(FLERR, value(), false, lmp);
+      if (!(s.nlgs.relax > 0.0 && s.nlgs.relax <= 1.0))
+        error->all(FLERR, "Fix bcm/nscd relax must be in (0, 1], got {}", s.nlgs.relax);
     } else if (key == "order") {
-      need(1);
-      const std::string o = arg[iarg + 1];
-      if (o == "forward") order_style = FORWARD;
-      else if (o == "alternate") order_style = ALTERNATE;
-      else if (o == "random") order_style = RANDOM;
+      const std::string o = value();
+      if (o == "forward") s.nlgs.order = bcm::SweepOrder::forward;
+      else if (o == "alternate") s.nlgs.order = bcm::SweepOrder::alternate;
+      else if (o == "random") s.nlgs.order = bcm::SweepOrder::random;
       else error->all(FLERR, "Fix bcm/nscd order must be forward, alternate or random, got {}", o);
-      iarg += 2;
     } else if (key == "seed") {
-      need(1);
-      seed = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (seed <= 0) error->all(FLERR, "Fix bcm/nscd seed must be positive, got {}", seed);
-      iarg += 2;
+      s.seed = utils::inumeric(FLERR, value(), false, lmp);
+      if (s.seed <= 0) error->all(FLERR, "Fix bcm/nscd seed must be positive, got {}", s.seed);
     } else if (key == "alert") {
-      need(1);
-      alert = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(alert > 0.0)) error->all(FLERR, "Fix bcm/nscd alert distance must be positive, got {}", alert);
-      iarg += 2;
+      s.alert = utils::numeric(FLERR, value(), false, lmp);
+      if (!(s.alert > 0.0)) error->all(FLERR, "Fix bcm/nscd alert distance must be positive, got {}", s.alert);
     } else if (key == "regularize") {
-      need(1);
-      regularize = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(regularize >= 0.0)) error->all(FLERR, "Fix bcm/nscd regularize must be >= 0, got {}", regularize);
-      iarg += 2;
+      s.regularize = utils::numeric(FLERR, value(), false, lmp);
+      if (!(s.regularize >= 0.0)) error->all(FLERR, "Fix bcm/nscd regularize must be >= 0, got {}", s.regularize);
     } else if (key == "mu") {
-      need(1);
-      mu_default = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(mu_default >= 0.0)) error->all(FLERR, "Fix bcm/nscd mu must be >= 0, got {}", mu_default);
-      iarg += 2;
+      s.mu = utils::numeric(FLERR, value(), false, lmp);
+      if (!(s.mu >= 0.0)) error->all(FLERR, "Fix bcm/nscd mu must be >= 0, got {}", s.mu);
     } else if (key == "mu/pair") {
-      need(3);
       int ilo, ihi, jlo, jhi;
-      utils::bounds(FLERR, arg[iarg + 1], 1, nt, ilo, ihi, error);
-      utils::bounds(FLERR, arg[iarg + 2], 1, nt, jlo, jhi, error);
-      const double m = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+      utils::bounds(FLERR, value(1), 1, nt, ilo, ihi, error);
+      utils::bounds(FLERR, value(2), 1, nt, jlo, jhi, error);
+      const double m = utils::numeric(FLERR, value(3), false, lmp);
       if (!(m >= 0.0)) error->all(FLERR, "Fix bcm/nscd mu/pair must be >= 0, got {}", m);
       mu_pairs.emplace_back(ilo, ihi, jlo, jhi, m);
-      iarg += 4;
+      iarg += 2;
     } else if (key == "wall") {
-      need(3);
-      Wall w{};
-      const std::string face = arg[iarg + 1];
-      static const char *faces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
-      const int f = int(std::find(faces, faces + 6, face) - faces);
-      if (f == 6) error->all(FLERR, "Fix bcm/nscd wall face must be xlo, xhi, ylo, yhi, zlo or zhi, got {}", face);
-      w.dim = f / 2;
-      w.side = (f % 2) ? 1 : -1;
-      for (const auto &o : walls)
-        if (o.dim == w.dim && o.side == w.side) error->all(FLERR, "Fix bcm/nscd wall {} given twice", face);
-      const std::string style = arg[iarg + 2];
-      w.position = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
-      iarg += 4;
-      w.mu = 0.0;
-      w.mass = -1.0;
-      w.ivar = -1;
-      if (style == "fixed") {
-        w.style = FIXED;
-      } else if (style == "velocity" || style == "stress") {
-        w.style = style == "velocity" ? VELOCITY_WALL : STRESS;
-        if (iarg >= narg) utils::missing_cmd_args(FLERR, "fix bcm/nscd wall " + style, error);
-        if (utils::strmatch(arg[iarg], "^v_")) w.var = arg[iarg] + 2;
-        else w.value = utils::numeric(FLERR, arg[iarg], false, lmp);
-        if (w.style == STRESS && w.var.empty() && !(w.value >= 0.0))
-          error->all(FLERR, "Fix bcm/nscd wall {} stress {} is negative: a wall can only push", face, w.value);
-        iarg++;
-      } else {
-        error->all(FLERR, "Fix bcm/nscd wall style must be fixed, velocity or stress, got {}", style);
-      }
-      // optional per-wall settings
-      while (iarg + 1 < narg) {
-        if (strcmp(arg[iarg], "mass") == 0) {
-          if (w.style != STRESS) error->all(FLERR, "Fix bcm/nscd wall mass applies to stress walls only");
-          w.mass = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-          if (!(w.mass > 0.0)) error->all(FLERR, "Fix bcm/nscd wall mass must be positive, got {}", w.mass);
-          iarg += 2;
-        } else if (strcmp(arg[iarg], "wmu") == 0) {
-          w.mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-          if (!(w.mu >= 0.0)) error->all(FLERR, "Fix bcm/nscd wall wmu must be >= 0, got {}", w.mu);
-          iarg += 2;
-        } else break;
-      }
-      walls.push_back(w);
+      iarg = walls->parse(iarg, narg, arg);
+      continue;
     } else {
       error->all(FLERR, "Unknown fix bcm/nscd keyword {}", key);
     }
+    iarg += 2;
   }
-  mu_type.assign(nt + 1, std::vector<double>(nt + 1, mu_default));
+  mu_type.assign(nt + 1, std::vector<double>(nt + 1, s.mu));
   for (const auto &[ilo, ihi, jlo, jhi, m] : mu_pairs)
     for (int i = ilo; i <= ihi; i++)
       for (int j = jlo; j <= jhi; j++) mu_type[i][j] = mu_type[j][i] = m;
 
+  exchange = std::make_unique<BCMRankExchange>(lmp, this, *walls);
   time_integrate = 1;
   force_reneighbor = 1;
   next_reneighbor = -1;
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = NVECTOR_BASE + 3 * int(walls.size());
+  size_vector = NVECTOR_BASE + BCMWalls::NOUTPUT * int(walls->size());
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
-  comm_forward = 6;
-  comm_reverse = 6;
+  comm_forward = BCMRankExchange::COMM_SIZE;
+  comm_reverse = BCMRankExchange::COMM_SIZE;
   restart_global = 1;
-  restart_peratom = 1;
-  maxexchange_dynamic = 1;
-  maxexchange = 1;
-
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  grow_arrays(atom->nmax);
 }
 
 FixBCMNSCD::~FixBCMNSCD()
 {
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
+  if (modify->get_fix_by_id(std::string(id) + "_HISTORY")) modify->delete_fix(std::string(id) + "_HISTORY");
+}
+
+// the contact history is an internal fix: it gets the per-atom callbacks and restart data
+void FixBCMNSCD::post_constructor()
+{
+  history = dynamic_cast<FixBCMContactHistory *>(
+      modify->add_fix(std::string(id) + "_HISTORY " + group->names[igroup] + " BCM_CONTACT_HISTORY"));
 }
 
 int FixBCMNSCD::setmask()
@@ -248,13 +181,6 @@ void FixBCMNSCD::init()
       error->all(FLERR, "Fix {} ({}) adds forces after fix bcm/nscd has solved the step: define it before",
                  fix->id, fix->style);
   }
-  for (auto &w : walls)
-    if (!w.var.empty()) {
-      w.ivar = input->variable->find(w.var.c_str());
-      if (w.ivar < 0) error->all(FLERR, "Variable {} for fix bcm/nscd wall does not exist", w.var);
-      if (!input->variable->equalstyle(w.ivar))
-        error->all(FLERR, "Variable {} for fix bcm/nscd wall is not equal-style", w.var);
-    }
 
   // largest cell and total mass: the neighbour cutoff, the default alert distance and wall mass
   double rmax = 0.0, mass = 0.0;
@@ -264,10 +190,9 @@ void FixBCMNSCD::init()
   MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(&mass, &mass_all, 1, MPI_DOUBLE, MPI_SUM, world);
   if (rmax_all <= 0.0) error->all(FLERR, "Fix bcm/nscd group has no cells");
-  if (alert < 0.0) alert = 0.02 * rmax_all;
-  for (auto &w : walls)
-    if (w.style == STRESS && w.mass < 0.0) w.mass = mass_all;
-  cutoff = 2.0 * rmax_all + alert;
+  if (settings.alert < 0.0) settings.alert = 0.02 * rmax_all;
+  walls->init(mass_all);
+  cutoff = 2.0 * rmax_all + settings.alert;
   auto *req = neighbor->add_request(this, NeighConst::REQ_NEWTON_OFF);
   req->set_cutoff(cutoff);
   // ghosts must reach every neighbour's cell
@@ -282,67 +207,69 @@ void FixBCMNSCD::init_list(int, NeighList *ptr)
 
 void FixBCMNSCD::setup(int)
 {
-  for (auto &w : walls) {
-    const double target = wall_target(w);
-    if (w.style == STRESS && !(target >= 0.0))
-      error->all(FLERR, "Fix bcm/nscd wall stress {} is negative: a wall can only push", target);
-    if (w.style == STRESS && !(wall_area(w) > 0.0)) error->all(FLERR, "Fix bcm/nscd stress wall has no area");
-  }
-}
-
-double FixBCMNSCD::wall_target(Wall &w)
-{
-  if (w.var.empty()) return w.value;
-  modify->clearstep_compute();
-  const double v = input->variable->compute_equal(w.ivar);
-  modify->addstep_compute(update->ntimestep + 1);
-  return v;
-}
-
-// the wall's area: the box cross-section, or the span between opposite walls where there are
-double FixBCMNSCD::wall_area(const Wall &w) const
-{
-  double a = 1.0;
-  for (int d = 0; d < 3; d++) {
-    if (d == w.dim) continue;
-    double lo = domain->boxlo[d], hi = domain->boxhi[d];
-    for (const auto &o : walls)
-      if (o.dim == d) (o.side < 0 ? lo : hi) = o.position;
-    a *= hi - lo;
-  }
-  return a;
+  walls->setup();
 }
 
 /* ----------------------------------------------------------------------
-   the step (physics.md §4.1): predicted configuration, free velocities, detection, NLGS
+   the step: predicted configuration and free velocities, detection, NLGS, bond failure
 ------------------------------------------------------------------------- */
+
+void FixBCMNSCD::post_force(int)
+{
+  const double t0 = platform::walltime();
+  setup_bodies();
+  detect();
+  const double t1 = platform::walltime();
+
+  const bcm::NlgsResult res = solve();
+  if (!res.converged) {
+    nonconverged++;
+    if (comm->me == 0 && warnings++ < 10)
+      error->warning(FLERR, "Fix bcm/nscd: NLGS not converged at step {} after {} sweeps (residual {:.3g}, tol {})",
+                     update->ntimestep, res.sweeps, res.residual, settings.nlgs.tol);
+  }
+  last_sweeps = res.sweeps;
+  last_residual = res.residual;
+
+  store_velocities();
+  walls->collect_forces(contacts, atom->nlocal + atom->nghost, bodies, update->dt);
+  if (bond) break_bonds();
+  store_history();
+
+  const double t2 = platform::walltime();
+  time_detect += t1 - t0;
+  time_solve += t2 - t1;
+  nsteps++;
+  total_sweeps += res.sweeps;
+  total_point_sweeps += bigint(res.sweeps) * last_points;
+  total_cells += atom->natoms;
+}
 
 void FixBCMNSCD::setup_bodies()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  const double h = update->dt;
+  const int nbodies = nall + int(walls->size());
+  const double h = update->dt, theta = settings.theta;
   const AtomVecBody *avec = cells->avec;
-  bodies.assign(nall + walls.size(), bcm::SolverBody());
-  inv_mass0.assign(nall + walls.size(), Mat3::Zero());
-  inv_inertia0.assign(nall + walls.size(), Mat3::Zero());
+  bodies.assign(nbodies, bcm::SolverBody());
+  inv_mass0.assign(nbodies, Mat3::Zero());
+  inv_inertia0.assign(nbodies, Mat3::Zero());
   xm.assign(nall, Vec3::Zero());
   qm.assign(nall, Quat::Identity());
-  vstart.assign(nall + walls.size(), Vec3::Zero());
-  wstart.assign(nall + walls.size(), Vec3::Zero());
-  mult.assign(nall, 0.0);
   shapes.resize(nall);
   shaped.assign(nall, 0);
+  exchange->attach(&bodies, &inv_mass0, &inv_inertia0);
 
   for (int i = 0; i < nall; i++) {
     if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
     const auto &bonus = avec->bonus[atom->body[i]];
-    const Quat q = quat_of(bonus.quat);
     const Vec3 moments = vec_of(bonus.inertia);
     const Vec3 v = vec_of(atom->v[i]), L = vec_of(atom->angmom[i]);
+    const Quat q = quat_of(bonus.quat);
     const Vec3 w = bcm::world_inverse_inertia(q, moments) * L;
-    // predicted configuration q_m = q + (1 - theta) h u (physics.md §1.3)
-    xm[i] = vec_of(atom->x[i]) + (1.0 - theta) * h * v;
-    qm[i] = bcm::rotated(q, w, (1.0 - theta) * h);
+    const bcm::Pose pm = bcm::theta_predict({vec_of(atom->x[i]), q}, v, w, theta, h);
+    xm[i] = pm.x;
+    qm[i] = pm.q;
     inv_mass0[i] = Mat3::Identity() / atom->rmass[i];
     inv_inertia0[i] = bcm::world_inverse_inertia(qm[i], moments);
     if (i < nlocal) {
@@ -360,30 +287,14 @@ void FixBCMNSCD::setup_bodies()
       scale[1] = std::max(scale[1], -atom->rmass[i]);
     }
   MPI_Allreduce(scale, scale_all, 2, MPI_DOUBLE, MPI_MAX, world);
-  // ... or, with no external force at all, a velocity of 1e-9 cell radii per step
-  du_ext = std::max(scale_all[0], 1.0e-9 * cutoff / h);
-  m_min = -scale_all[1];
+  // ... or, with no external force at all, a velocity of 1e-9 cell radii per step; the floors
+  // are a thousandth of that: they only matter when the contacts carry (almost) nothing
+  const double du_ext = std::max(scale_all[0], 1.0e-9 * cutoff / h), m_min = -scale_all[1];
+  settings.nlgs.wr_floor = 1e-3 * du_ext;
+  settings.nlgs.wrr_floor = settings.nlgs.wr_floor * settings.nlgs.wr_floor * m_min;
 
-  // ghosts get the owners' free velocities
-  comm_mode = VELOCITY;
-  comm->forward_comm(this);
-
-  for (std::size_t k = 0; k < walls.size(); k++) {
-    Wall &w = walls[k];
-    const int iw = nall + int(k);
-    w.pos_m = w.position + (1.0 - theta) * h * w.velocity;
-    const Vec3 axis = Vec3::Unit(w.dim);
-    if (w.style == VELOCITY_WALL) w.velocity = wall_target(w);
-    else if (w.style == FIXED) w.velocity = 0.0;
-    else {
-      // the imposed stress pushes the wall into the sample: force -side sigma A along its axis
-      const double sigma = wall_target(w);
-      if (!(sigma >= 0.0)) error->all(FLERR, "Fix bcm/nscd wall stress {} is negative: a wall can only push", sigma);
-      inv_mass0[iw] = axis * axis.transpose() / w.mass;
-      w.velocity += h * (-w.side * sigma * wall_area(w)) / w.mass;
-    }
-    bodies[iw].v = w.velocity * axis;
-  }
+  exchange->share_velocities();
+  walls->predict(h, theta, nall, bodies, inv_mass0);
 }
 
 const bcm::ConvexBody &FixBCMNSCD::shape(int i)
@@ -396,10 +307,12 @@ const bcm::ConvexBody &FixBCMNSCD::shape(int i)
 }
 
 void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int own, tagint other, double mu,
-                              const BondPoints *bp)
+                              const BondInfo *bi)
 {
   const double h = update->dt;
   const Mat3 frame = bcm::contact_frame(m.normal);
+  BondBCM::PointLaw law{bcm::SolverContact::COULOMB, 0.0, 0.0};
+  if (bi) law = bond->point_law(bi->type, bi->area, m.npoints, h);
   for (int k = 0; k < m.npoints; k++) {
     bcm::SolverContact c;
     c.a = a;
@@ -412,30 +325,21 @@ void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int o
     c.rb = m.points[k].x + half - xm[b];
     c.mu = mu;
     c.shift = std::max(0.0, m.points[k].gap) / h;
-    if (bp) {
-      // an intact bond point: cohesive law, signed gap correction (physics.md O11)
-      c.law = bp->law;
-      c.cap_n = bp->cap_n;
-      c.cap_t = bp->cap_t;
-      c.bond = bp->index;
-      // an opened face closes by a fifth of its gap per step; an overlap is not pushed apart
-      // (the full signed g/h, fed back through unconverged steps, blew glued grains apart)
+    if (bi) {
+      c.law = law.law;
+      c.cap_n = law.cap_n;
+      c.cap_t = law.cap_t;
+      c.bond = int(bi - bond_info.data());
+      // an opened face closes by a fraction of its gap per step; an overlap is not pushed apart
       c.shift = BOND_DRIFT_GAIN * std::max(0.0, m.points[k].gap) / h;
     }
     c.W.setZero();
     // warm start from the owner's history: same partner, point within a tenth of the cell size
     const Vec3 body_point = qm[own].conjugate() * (xm[b] + c.rb - xm[own]);
-    const auto &hist = history[own];
-    double best = 0.01 * atom->radius[own] * atom->radius[own];
-    for (std::size_t e = 0; e + NHIST <= hist.size(); e += NHIST) {
-      if (tagint(hist[e]) != other) continue;
-      const double d2 = (Vec3(hist[e + 1], hist[e + 2], hist[e + 3]) - body_point).squaredNorm();
-      if (d2 < best) best = d2, c.r = frame * (h * Vec3(hist[e + 4], hist[e + 5], hist[e + 6]));
-    }
+    const double r = atom->radius[own];
+    c.r = frame * (h * history->find(own, other, body_point, 0.01 * r * r));
     contacts.push_back(c);
-    point_gaps.push_back(m.points[k].gap);
-    owner.push_back(own);
-    partner.push_back(other);
+    point_info.push_back({m.points[k].gap, own, other});
   }
 }
 
@@ -444,10 +348,9 @@ void FixBCMNSCD::detect()
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const tagint *tag = atom->tag;
   const int *type = atom->type;
+  const double alert = settings.alert;
   contacts.clear();
-  point_gaps.clear();
-  owner.clear();
-  partner.clear();
+  point_info.clear();
   int npairs = 0;
   bcm::ContactManifold m;
   // cell-cell: each pair once, on the rank owning its lower-tag cell, which keeps its history
@@ -470,19 +373,19 @@ void FixBCMNSCD::detect()
   if (bond) detect_bonds();
 
   // cell-wall
-  for (std::size_t k = 0; k < walls.size(); k++) {
-    const Wall &w = walls[k];
-    const Vec3 n = -w.side * Vec3::Unit(w.dim);    // toward the cells
-    const double offset = n.dot(w.pos_m * Vec3::Unit(w.dim));
+  for (std::size_t k = 0; k < walls->size(); k++) {
+    Vec3 n;
+    double offset;
+    walls->plane(k, n, offset);
     for (int i = 0; i < nlocal; i++) {
       if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
       if (n.dot(xm[i]) - offset > atom->radius[i] + alert) continue;
       if (!bcm::plane_contact(n, offset, shape(i), alert, m)) continue;
       npairs++;
-      add_contacts(nall + int(k), i, m, i, -tagint(k + 1), w.mu);
+      add_contacts(nall + int(k), i, m, i, -tagint(k + 1), (*walls)[k].mu);
     }
   }
-  last_contacts = npairs;
+  MPI_Allreduce(&npairs, &last_contacts, 1, MPI_INT, MPI_SUM, world);
 }
 
 // an intact bond joins owned cell i and the cell with ID t: t is among i's 1-2 special partners
@@ -496,14 +399,13 @@ bool FixBCMNSCD::bonded(int i, tagint t) const
   return false;
 }
 
-// every intact bond of this rank: points at the corners of the shared face (at most 4), each
-// carrying S / n of the face's strength (physics.md §3)
+// every intact bond of this rank: points at the corners of the shared face
 void FixBCMNSCD::detect_bonds()
 {
-  const double h = update->dt;
   const tagint *tag = atom->tag;
   int **bondlist = neighbor->bondlist;
   bond_info.clear();
+  bond_info.reserve(neighbor->nbondlist);    // add_contacts keeps pointers into it
   for (int e = 0; e < neighbor->nbondlist; e++) {
     const int type = bondlist[e][2];
     if (type <= 0) continue;
@@ -516,42 +418,67 @@ void FixBCMNSCD::detect_bonds()
     if (fa == int(na.size()) || fb == int(nb.size()))
       error->one(FLERR, "Bond {}-{}: the cells share no face (their shapes need face neighbour IDs, as "
                  "create_grains writes them)", tag[a], tag[b]);
-    const bcm::ConvexBody &A = shape(a), &B = shape(b);
-    const Vec3 n = A.normal[fa];
-    bcm::ContactManifold m;
-    m.normal = n;
-    m.kind = bcm::ContactManifold::FACE_A;
-    std::vector<bcm::ContactPoint> pts;
-    for (int v : A.faces[fa]) {
-      const Vec3 &x = A.vertices[v];
-      const double g = B.normal[fb].dot(x) - B.offset[fb];    // distance to b's face plane
-      pts.push_back({x + 0.5 * g * n, g});
-    }
-    const int np = bcm::reduce_to_four(pts.data(), int(pts.size()), n);
-    m.npoints = np;
-    for (int k = 0; k < np; k++) m.points[k] = pts[k];
-    const double area = A.area[fa];
-    BondInfo info;
-    info.a = a, info.b = b, info.type = type, info.area = area, info.n = n;
-    info.center = Vec3::Zero();
-    for (int k = 0; k < np; k++) info.center += pts[k].x / np;
-    BondPoints bp;
-    bp.index = int(bond_info.size());
-    bp.law = bond->law[type] == BondBCM::TRESCA ? bcm::SolverContact::TRESCA : bcm::SolverContact::MOHR;
-    const double big = bond->breakable[type] ? 1.0 : 1e30;    // unbreakable: caps out of reach
-    bp.cap_n = big * bond->ct[type] * area / np * h;
-    bp.cap_t = big * bond->cs[type] * area / np * h;
-    bond_info.push_back(info);
+    const bcm::BondFace face = bcm::bond_face(shape(a), fa, shape(b), fb);
+    bond_info.push_back({a, b, type, face.area, face.points.normal, face.center});
     // history is kept by the cell that stores the bond (owned here)
     const int own = i1 < atom->nlocal ? i1 : i2;
-    add_contacts(a, b, m, own, own == a ? tag[b] : tag[a], 0.0, &bp);
+    add_contacts(a, b, face.points, own, own == a ? tag[b] : tag[a], 0.0, &bond_info.back());
   }
 }
 
-// after the solve (physics.md §4.4): a face whose normal force reaches C_t S (tension) or whose
-// tangential force reaches C_s S (shear) is lost; Mohr: a face any of whose points slipped or
-// opened. All ranks learn of every break, drop the pair from their special lists and the bond
-// from their atoms; the broken face is a frictional contact from the next step on
+// the Delassus blocks, the order of the points, mass splitting, the warm start and the sweeps
+bcm::NlgsResult FixBCMNSCD::solve()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  const tagint *tag = atom->tag;
+  exchange->split_masses(contacts);
+
+  // the order of points is that of their (tag, tag) pairs, not of local indices: the same
+  // physics whatever the atom order (sorting, restarts)
+  std::vector<std::pair<tagint, tagint>> keys(contacts.size());
+  for (std::size_t k = 0; k < contacts.size(); k++) {
+    auto &c = contacts[k];
+    const bcm::SolverBody &a = bodies[c.a], &b = bodies[c.b];
+    c.W = bcm::delassus(c.frame, bcm::body_response(a.inv_mass, a.inv_inertia, c.ra),
+                        bcm::body_response(b.inv_mass, b.inv_inertia, c.rb));
+    // a bond point is slightly compliant: glued faces are hyperstatic
+    if (c.law != bcm::SolverContact::COULOMB) c.W += settings.regularize * (c.W.trace() / 3.0) * Mat3::Identity();
+    c.Winv = c.W.inverse();
+    keys[k] = {c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1), tag[c.b]};
+  }
+  std::vector<int> order(contacts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return keys[x] < keys[y]; });
+
+  bcm::apply_warm_start(contacts, bodies, *exchange);
+
+  double gmin = 0.0;    // deepest interpenetration at the detection configuration
+  for (const auto &p : point_info) gmin = std::min(gmin, p.gap);
+  MPI_Allreduce(&gmin, &last_min_gap, 1, MPI_DOUBLE, MPI_MIN, world);
+  bigint npoints = contacts.size(), npoints_all;
+  MPI_Allreduce(&npoints, &npoints_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  last_points = int(npoints_all);
+
+  bcm::NlgsOptions opt = settings.nlgs;
+  opt.seed = std::uint64_t(settings.seed) * 1000003ULL + std::uint64_t(comm->me);
+  opt.stream_index = update->ntimestep;
+  return bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all);
+}
+
+// the new velocities; L = I_m w
+void FixBCMNSCD::store_velocities()
+{
+  const AtomVecBody *avec = cells->avec;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
+    const auto &bonus = avec->bonus[atom->body[i]];
+    const Vec3 L = bcm::world_inertia(qm[i], vec_of(bonus.inertia)) * bodies[i].w;
+    for (int d = 0; d < 3; d++) atom->v[i][d] = bodies[i].v[d], atom->angmom[i][d] = L[d];
+  }
+}
+
+// after the solve: the bond style decides from each face's force; the broken faces enter the
+// contact detection at the next step
 void FixBCMNSCD::break_bonds()
 {
   const double h = update->dt;
@@ -560,294 +487,45 @@ void FixBCMNSCD::break_bonds()
   std::vector<char> capped(bond_info.size(), 0);
   for (const auto &c : contacts)
     if (c.bond >= 0) force[c.bond] += c.frame.transpose() * c.r / h, capped[c.bond] |= c.capped;
-  constexpr double EPS = 1.0e-6;
-  std::vector<double> mine;    // per broken bond: tag a, tag b, grain, mode, F_n, F_t, x y z
+  std::vector<BondBCM::Broken> mine;
   for (std::size_t k = 0; k < bond_info.size(); k++) {
     const BondInfo &bi = bond_info[k];
-    if (!bond->breakable[bi.type]) continue;
-    const double fn = force[k].dot(bi.n);                       // > 0 compression
+    const double fn = force[k].dot(bi.n);    // > 0 compression
     const double ft = (force[k] - fn * bi.n).norm();
-    const double rt = -fn / (bond->ct[bi.type] * bi.area), rs = ft / (bond->cs[bi.type] * bi.area);
-    bool lost = rt >= 1.0 - EPS || rs >= 1.0 - EPS;
-    if (bond->law[bi.type] == BondBCM::MOHR) lost = capped[k];
-    if (!lost) continue;
-    const int mode = rt >= rs ? BondBCM::TENSION : BondBCM::SHEAR;
+    const int mode = bond->failure(bi.type, bi.area, fn, ft, capped[k]);
+    if (mode == BondBCM::INTACT) continue;
     const tagint grain = atom->molecule ? atom->molecule[bi.a] : 0;
-    mine.insert(mine.end(), {double(tag[bi.a]), double(tag[bi.b]), double(grain), double(mode), fn, ft,
-                             bi.center.x(), bi.center.y(), bi.center.z()});
+    mine.push_back({tag[bi.a], tag[bi.b], grain, mode, fn, ft, {bi.center.x(), bi.center.y(), bi.center.z()}});
   }
-  int n = int(mine.size());
-  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
-  const int total = displs.back() + counts.back();
-  if (total == 0) return;
-  std::vector<double> all(total);
-  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
-
-  for (int m = 0; m < total; m += 9) {
-    const tagint ta = tagint(all[m]), tb = tagint(all[m + 1]);
-    const int mode = int(all[m + 3]);
-    (mode == BondBCM::TENSION ? bond->lost_tension : bond->lost_shear)++;
-    if (comm->me == 0) bond->log_broken(update->ntimestep, ta, tb, tagint(all[m + 2]), mode, all[m + 4], all[m + 5], &all[m + 6]);
-    for (const tagint t : {ta, tb}) {
-      const int i = atom->map(t);
-      if (i < 0 || i >= atom->nlocal) continue;
-      const tagint other = t == ta ? tb : ta;
-      // the bond itself leaves the topology (a broken bond kept with type 0 would still need
-      // its partner as a ghost when the fragments fly apart)
-      for (int k = 0; k < atom->num_bond[i];) {
-        if (atom->bond_atom[i][k] != other) {
-          k++;
-          continue;
-        }
-        const int last = --atom->num_bond[i];
-        atom->bond_atom[i][k] = atom->bond_atom[i][last];
-        atom->bond_type[i][k] = atom->bond_type[i][last];
-      }
-      // the 1-2 special partner
-      tagint *sp = atom->special[i];
-      int &n12 = atom->nspecial[i][0];
-      for (int k = 0; k < n12; k++)
-        if (sp[k] == other) {
-          const int ntot = atom->nspecial[i][2];
-          for (int q = k; q + 1 < ntot; q++) sp[q] = sp[q + 1];
-          n12--, atom->nspecial[i][1]--, atom->nspecial[i][2]--;
-          break;
-        }
-    }
-  }
-  for (int nb = 0; nb < neighbor->nbondlist; nb++) {
-    const int i1 = neighbor->bondlist[nb][0], i2 = neighbor->bondlist[nb][1];
-    for (int m = 0; m < total; m += 9) {
-      const tagint ta = tagint(all[m]), tb = tagint(all[m + 1]);
-      if ((tag[i1] == ta && tag[i2] == tb) || (tag[i1] == tb && tag[i2] == ta)) neighbor->bondlist[nb][2] = 0;
-    }
-  }
-  atom->nbonds -= total / 9;
-  if (comm->me == 0) bond->flush_log();
-  next_reneighbor = update->ntimestep + 1;    // the broken faces enter the contact detection
+  if (bond->process_broken(mine) > 0) next_reneighbor = update->ntimestep + 1;
 }
 
-// the order of points is that of their (tag, tag) pairs, not of local indices: the same
-// physics whatever the atom order (sorting, restarts)
-namespace {
-struct ContactKey {
-  tagint lo, hi;
-};
-}    // namespace
-
-void FixBCMNSCD::begin_sync()
+// the force of every point, kept by the cell owning the contact
+void FixBCMNSCD::store_history()
 {
-  for (std::size_t i = 0; i < bodies.size(); i++) {
-    vstart[i] = bodies[i].v;
-    wstart[i] = bodies[i].w;
-    bodies[i].dp.setZero();
-    bodies[i].dl.setZero();
-  }
-}
-
-// Jacobi between ranks: impulses applied to ghost copies go back to the owners, owners add
-// them all with the true inverse mass, ghosts get the result (algorithms.md §5.3)
-void FixBCMNSCD::end_sync()
-{
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  comm_mode = IMPULSE;
-  comm->reverse_comm(this);
-  for (int i = 0; i < nlocal; i++) {
-    if (mult[i] == 0.0) continue;    // in no contact anywhere
-    bodies[i].v = vstart[i] + inv_mass0[i] * bodies[i].dp;
-    bodies[i].w = wstart[i] + inv_inertia0[i] * bodies[i].dl;
-  }
-  comm_mode = VELOCITY;
-  comm->forward_comm(this);
-  // walls couple all ranks: sum their impulses
-  if (!walls.empty()) {
-    std::vector<double> dp(walls.size()), all(walls.size());
-    for (std::size_t k = 0; k < walls.size(); k++) dp[k] = bodies[nall + k].dp.dot(Vec3::Unit(walls[k].dim));
-    MPI_Allreduce(dp.data(), all.data(), int(walls.size()), MPI_DOUBLE, MPI_SUM, world);
-    for (std::size_t k = 0; k < walls.size(); k++) {
-      const int iw = nall + int(k);
-      if (walls[k].style != STRESS) continue;
-      bodies[iw].v = vstart[iw] + inv_mass0[iw] * (all[k] * Vec3::Unit(walls[k].dim));
-    }
-  }
-}
-
-void FixBCMNSCD::post_force(int)
-{
-  const double t0 = platform::walltime();
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  const tagint *tag = atom->tag;
   const double h = update->dt;
-
-  setup_bodies();
-  detect();
-  const double t1 = platform::walltime();
-
-  // multiplicity: how many ranks' contacts touch a cell (mass splitting, algorithms.md §5.3)
-  for (const auto &c : contacts) {
-    if (c.a < nall) mult[c.a] = 1.0;
-    mult[c.b] = 1.0;
-  }
-  for (int i = nlocal; i < nall; i++) bodies[i].dp.x() = mult[i];
-  for (int i = 0; i < nlocal; i++) bodies[i].dp.x() = 0.0;
-  comm_mode = MULTIPLICITY;
-  comm->reverse_comm(this);
-  for (int i = 0; i < nlocal; i++) mult[i] += bodies[i].dp.x();
-  comm->forward_comm(this);
-  std::vector<double> wall_users(walls.size(), 0.0), wall_mult(walls.size(), 1.0);
-  for (const auto &c : contacts)
-    if (c.a >= nall) wall_users[c.a - nall] = 1.0;
-  if (!walls.empty())
-    MPI_Allreduce(wall_users.data(), wall_mult.data(), int(walls.size()), MPI_DOUBLE, MPI_SUM, world);
-  for (int i = 0; i < nall + int(walls.size()); i++) {
-    const double m = i < nall ? std::max(1.0, mult[i]) : std::max(1.0, wall_mult[i - nall]);
-    bodies[i].inv_mass = m * inv_mass0[i];
-    bodies[i].inv_inertia = m * inv_inertia0[i];
-  }
-
-  // Delassus blocks and the order of the sweep
-  std::vector<ContactKey> keys(contacts.size());
-  for (std::size_t k = 0; k < contacts.size(); k++) {
-    auto &c = contacts[k];
-    const bcm::SolverBody &a = bodies[c.a], &b = bodies[c.b];
-    c.W = bcm::delassus(c.frame, bcm::body_response(a.inv_mass, a.inv_inertia, c.ra),
-                        bcm::body_response(b.inv_mass, b.inv_inertia, c.rb));
-    // a bond point is slightly compliant (LMGC90's "regul", algorithms.md §3.3): 4 glued points
-    // per face and ~28 faces per grain are hyperstatic, and unconverged sweeps of the rigid
-    // problem fed energy into dense packings of grains
-    if (c.law != bcm::SolverContact::COULOMB) c.W += regularize * (c.W.trace() / 3.0) * Mat3::Identity();
-    c.Winv = c.W.inverse();
-    const tagint ta = c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1);
-    keys[k] = {ta, tag[c.b]};
-  }
-  std::vector<int> order(contacts.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
-    return keys[x].lo < keys[y].lo || (keys[x].lo == keys[y].lo && keys[x].hi < keys[y].hi);
-  });
-
-  // warm start: apply the remembered impulses
-  begin_sync();
-  for (auto &c : contacts)
-    if (c.r.squaredNorm() > 0.0) bcm::apply_impulse(c, c.r, bodies);
-  end_sync();
-
-  double gmin = 0.0, gmin_all;    // deepest interpenetration at the detection configuration
-  for (const auto &g : point_gaps) gmin = std::min(gmin, g);
-  MPI_Allreduce(&gmin, &gmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
-  last_min_gap = gmin_all;
-
-  bigint npoints_local = contacts.size(), npoints_all;
-  MPI_Allreduce(&npoints_local, &npoints_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  last_points = int(npoints_all);
-  int npairs_all, npairs = last_contacts;
-  MPI_Allreduce(&npairs, &npairs_all, 1, MPI_INT, MPI_SUM, world);
-  last_contacts = npairs_all;
-
-  // NLGS
-  int sweeps = 0;
-  bool converged = npoints_all == 0;
-  double residual = 0.0;
-  bcm::Rng rng = bcm::stream(std::uint64_t(seed) * 1000003ULL + std::uint64_t(comm->me), update->ntimestep);
-  std::vector<int> forward = order, backward(order.rbegin(), order.rend());
-  while (!converged && sweeps < max_sweeps) {
-    const std::vector<int> *ord = &forward;
-    if (order_style == ALTERNATE && (sweeps % 2)) ord = &backward;
-    if (order_style == RANDOM) {
-      for (int k = int(order.size()) - 1; k > 0; k--)
-        std::swap(order[k], order[int(bcm::uniform01(rng) * (k + 1))]);
-      ord = &order;
-    }
-    begin_sync();
-    const bcm::QuadSums q = bcm::sweep(contacts, *ord, bodies, relax);
-    end_sync();
-    sweeps++;
-    if (sweeps % check_every == 0 || sweeps == max_sweeps) {
-      double s[6] = {q.n, q.wr2, q.du2, q.du2r2, q.wrr, q.dur}, sa[6];
-      MPI_Allreduce(s, sa, 6, MPI_DOUBLE, MPI_SUM, world);
-      bcm::QuadSums qa;
-      qa.n = sa[0], qa.wr2 = sa[1], qa.du2 = sa[2], qa.du2r2 = sa[3], qa.wrr = sa[4], qa.dur = sa[5];
-      // floors a thousandth of what the external forces give in a step: they only matter
-      // when the contacts carry (almost) nothing
-      const double uf = 1e-3 * du_ext;
-      const bcm::QuadNorm norm = bcm::quad_norm(qa, tol, uf, uf * uf * m_min);
-      residual = norm.residual(tol);
-      converged = norm.converged;
-    }
-  }
-  if (!converged) {
-    nonconverged++;
-    if (comm->me == 0 && warnings++ < 10)
-      error->warning(FLERR, "Fix bcm/nscd: NLGS not converged at step {} after {} sweeps (residual {:.3g}, tol {})",
-                     update->ntimestep, sweeps, residual, tol);
-  }
-  last_sweeps = sweeps;
-  last_residual = residual;
-
-  // the new velocities; L = I_m w
-  const AtomVecBody *avec = cells->avec;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
-    const auto &bonus = avec->bonus[atom->body[i]];
-    const Vec3 L = bcm::world_inertia(qm[i], vec_of(bonus.inertia)) * bodies[i].w;
-    for (int d = 0; d < 3; d++) atom->v[i][d] = bodies[i].v[d], atom->angmom[i][d] = L[d];
-  }
-  // wall forces (compressive > 0) and velocities
-  std::vector<double> wf(walls.size(), 0.0), wfa(walls.size(), 0.0);
-  for (const auto &c : contacts)
-    if (c.a >= nall) {
-      const Wall &w = walls[c.a - nall];
-      // the cells push the wall outward, along side * e_d: compressive > 0
-      wf[c.a - nall] += -w.side * (c.frame.transpose() * c.r).dot(Vec3::Unit(w.dim)) / h;
-    }
-  if (!walls.empty()) MPI_Allreduce(wf.data(), wfa.data(), int(walls.size()), MPI_DOUBLE, MPI_SUM, world);
-  for (std::size_t k = 0; k < walls.size(); k++) {
-    walls[k].force = wfa[k];
-    walls[k].velocity = bodies[nall + k].v.dot(Vec3::Unit(walls[k].dim));
-  }
-
-  if (bond) break_bonds();
-
-  // history: the force of every point, kept by the cell owning the contact
-  for (int i = 0; i < nlocal; i++) history[i].clear();
+  history->clear();
   for (std::size_t k = 0; k < contacts.size(); k++) {
     const auto &c = contacts[k];
     if (c.r.squaredNorm() == 0.0) continue;
-    const int own = owner[k];
-    const Vec3 x = xm[c.b] + c.rb;
-    const Vec3 bp = qm[own].conjugate() * (x - xm[own]);
-    const Vec3 f = c.frame.transpose() * c.r / h;
-    auto &hist = history[own];
-    hist.insert(hist.end(), {double(partner[k]), bp.x(), bp.y(), bp.z(), f.x(), f.y(), f.z()});
+    const int own = point_info[k].owner;
+    const Vec3 bp = qm[own].conjugate() * (xm[c.b] + c.rb - xm[own]);
+    history->add(own, point_info[k].partner, bp, c.frame.transpose() * c.r / h);
   }
-  std::size_t maxh = 0;
-  for (int i = 0; i < nlocal; i++) maxh = std::max(maxh, history[i].size());
-  maxexchange = int(maxh) + 1;
-
-  const double t2 = platform::walltime();
-  time_detect += t1 - t0;
-  time_solve += t2 - t1;
-  nsteps++;
-  total_sweeps += sweeps;
-  total_point_sweeps += bigint(sweeps) * npoints_all;
-  total_cells += atom->natoms;
 }
 
 void FixBCMNSCD::final_integrate()
 {
-  const double h = update->dt;
+  const double h = update->dt, theta = settings.theta;
   AtomVecBody *avec = cells->avec;
-  // q^{k+1} = q_m + h theta u^{k+1}
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
-    for (int d = 0; d < 3; d++) atom->x[i][d] = xm[i][d] + theta * h * atom->v[i][d];
     auto &bonus = avec->bonus[atom->body[i]];
-    const Quat q = bcm::rotated(qm[i], bodies[i].w, theta * h);
-    bonus.quat[0] = q.w(), bonus.quat[1] = q.x(), bonus.quat[2] = q.y(), bonus.quat[3] = q.z();
+    const bcm::Pose p = bcm::theta_correct({xm[i], qm[i]}, vec_of(atom->v[i]), bodies[i].w, theta, h);
+    for (int d = 0; d < 3; d++) atom->x[i][d] = p.x[d];
+    bonus.quat[0] = p.q.w(), bonus.quat[1] = p.q.x(), bonus.quat[2] = p.q.y(), bonus.quat[3] = p.q.z();
   }
-  for (auto &w : walls) w.position = w.pos_m + theta * h * w.velocity;
+  walls->correct(h, theta);
 }
 
 void FixBCMNSCD::post_run()
@@ -880,137 +558,35 @@ double FixBCMNSCD::compute_vector(int n)
     case 5: return nsteps ? time_detect / nsteps : 0.0;
     case 6: return nsteps ? time_solve / nsteps : 0.0;
     case 7: return last_min_gap;
-    default: break;
+    default: return walls->output(n - NVECTOR_BASE);
   }
-  const int k = (n - NVECTOR_BASE) / 3, which = (n - NVECTOR_BASE) % 3;
-  if (k < 0 || k >= int(walls.size())) return 0.0;
-  return which == 0 ? walls[k].position : which == 1 ? walls[k].velocity : walls[k].force;
 }
-
-/* ----------------------------------------------------------------------
-   communication: velocities (forward), impulses (reverse, summed), multiplicities
-------------------------------------------------------------------------- */
 
 int FixBCMNSCD::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
-  int m = 0;
-  for (int k = 0; k < n; k++) {
-    const int j = list_[k];
-    if (comm_mode == MULTIPLICITY) {
-      buf[m++] = mult[j];
-      continue;
-    }
-    for (int d = 0; d < 3; d++) buf[m++] = bodies[j].v[d];
-    for (int d = 0; d < 3; d++) buf[m++] = bodies[j].w[d];
-  }
-  return m;
+  return exchange->pack_forward(n, list_, buf);
 }
 
 void FixBCMNSCD::unpack_forward_comm(int n, int first, double *buf)
 {
-  int m = 0;
-  for (int i = first; i < first + n; i++) {
-    if (comm_mode == MULTIPLICITY) {
-      mult[i] = buf[m++];
-      continue;
-    }
-    for (int d = 0; d < 3; d++) bodies[i].v[d] = buf[m++];
-    for (int d = 0; d < 3; d++) bodies[i].w[d] = buf[m++];
-  }
+  exchange->unpack_forward(n, first, buf);
 }
 
 int FixBCMNSCD::pack_reverse_comm(int n, int first, double *buf)
 {
-  int m = 0;
-  for (int i = first; i < first + n; i++) {
-    if (comm_mode == MULTIPLICITY) {
-      buf[m++] = bodies[i].dp.x();
-      continue;
-    }
-    for (int d = 0; d < 3; d++) buf[m++] = bodies[i].dp[d];
-    for (int d = 0; d < 3; d++) buf[m++] = bodies[i].dl[d];
-  }
-  return m;
+  return exchange->pack_reverse(n, first, buf);
 }
 
 void FixBCMNSCD::unpack_reverse_comm(int n, int *list_, double *buf)
 {
-  int m = 0;
-  for (int k = 0; k < n; k++) {
-    const int j = list_[k];
-    if (comm_mode == MULTIPLICITY) {
-      bodies[j].dp.x() += buf[m++];
-      continue;
-    }
-    for (int d = 0; d < 3; d++) bodies[j].dp[d] += buf[m++];
-    for (int d = 0; d < 3; d++) bodies[j].dl[d] += buf[m++];
-  }
+  exchange->unpack_reverse(n, list_, buf);
 }
 
-/* ----------------------------------------------------------------------
-   per-atom contact history: migrates with its cell, goes to restart files
-------------------------------------------------------------------------- */
-
-void FixBCMNSCD::grow_arrays(int nmax)
-{
-  history.resize(nmax);
-}
-
-void FixBCMNSCD::copy_arrays(int i, int j, int)
-{
-  history[j] = history[i];
-}
-
-int FixBCMNSCD::pack_exchange(int i, double *buf)
-{
-  buf[0] = double(history[i].size());
-  std::copy(history[i].begin(), history[i].end(), buf + 1);
-  return int(history[i].size()) + 1;
-}
-
-int FixBCMNSCD::unpack_exchange(int nlocal, double *buf)
-{
-  const int n = int(buf[0]);
-  history[nlocal].assign(buf + 1, buf + 1 + n);
-  return n + 1;
-}
-
-int FixBCMNSCD::pack_restart(int i, double *buf)
-{
-  // first value: the count of values including itself (LAMMPS convention)
-  buf[0] = double(history[i].size() + 1);
-  std::copy(history[i].begin(), history[i].end(), buf + 1);
-  return int(history[i].size()) + 1;
-}
-
-void FixBCMNSCD::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  const int n = static_cast<int>(extra[nlocal][m]) - 1;
-  history[nlocal].assign(&extra[nlocal][m + 1], &extra[nlocal][m + 1] + n);
-}
-
-int FixBCMNSCD::size_restart(int i)
-{
-  return int(history[i].size()) + 1;
-}
-
-int FixBCMNSCD::maxsize_restart()
-{
-  int n = 1;
-  for (int i = 0; i < atom->nlocal; i++) n = std::max(n, int(history[i].size()) + 1);
-  int all;
-  MPI_Allreduce(&n, &all, 1, MPI_INT, MPI_MAX, world);
-  return all;
-}
-
-// global state: the walls and the counters
+// global state: the non-converged count and the walls
 void FixBCMNSCD::write_restart(FILE *fp)
 {
-  std::vector<double> buf = {double(walls.size()), double(nonconverged)};
-  for (const auto &w : walls) buf.insert(buf.end(), {w.position, w.velocity, w.force});
+  std::vector<double> buf = {double(nonconverged)};
+  walls->pack_restart(buf);
   if (comm->me == 0) {
     const int size = int(buf.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -1021,22 +597,15 @@ void FixBCMNSCD::write_restart(FILE *fp)
 void FixBCMNSCD::restart(char *buf)
 {
   auto *d = reinterpret_cast<double *>(buf);
-  const int n = int(d[0]);
-  if (n != int(walls.size()))
-    error->all(FLERR, "Fix bcm/nscd: the restart file has {} walls, the fix command {}", n, walls.size());
-  nonconverged = bigint(d[1]);
-  for (int k = 0; k < n; k++) {
-    walls[k].position = d[2 + 3 * k];
-    walls[k].velocity = d[3 + 3 * k];
-    walls[k].force = d[4 + 3 * k];
-  }
+  nonconverged = bigint(d[0]);
+  walls->unpack_restart(d + 1);
 }
 
 double FixBCMNSCD::memory_usage()
 {
-  double bytes = 0.0;
-  for (const auto &h : history) bytes += double(h.capacity() * sizeof(double));
-  bytes += double(bodies.capacity() * sizeof(bcm::SolverBody));
+  double bytes = double(bodies.capacity() * sizeof(bcm::SolverBody));
   bytes += double(contacts.capacity() * sizeof(bcm::SolverContact));
+  bytes += double(point_info.capacity() * sizeof(PointInfo));
+  bytes += double(shapes.capacity() * sizeof(bcm::ConvexBody));
   return bytes;
 }

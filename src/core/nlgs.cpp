@@ -37,6 +37,7 @@ QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &ord
     b.z() += c.shift;
     Vec3 r;
     if (c.law == SolverContact::COULOMB) c.status = signorini_coulomb(c.W, c.Winv, b, c.mu, r);
+    else if (c.law == SolverContact::GLUED) r = -(c.Winv * b), c.capped = false;
     else if (c.law == SolverContact::TRESCA)
       c.capped = cohesive_tresca(c.W, c.Winv, b, c.cap_n, c.cap_t, r) != BondStatus::glued;
     else c.capped = !cohesive_mohr_coulomb(c.W, c.Winv, b, c.cap_n, c.cap_t, r);

@@ -1,4 +1,5 @@
-/* BCM core: nonlinear Gauss-Seidel over contact points (physics.md §4.2), matrix-free: each
+/* BCM core: one nonlinear Gauss-Seidel sweep over contact points (doc/Howto_bcm.rst, "Solver"),
+   matrix-free: each
    point reads the current velocities of its two bodies, solves its one-contact law with its own
    3x3 Delassus block, and applies the impulse change to both bodies at once. */
 #ifndef BCM_CORE_NLGS_H
@@ -24,18 +25,18 @@ struct SolverContact {
   Vec3 ra, rb;              // lever arms from the bodies' centres of mass
   Mat3 W, Winv;             // Delassus block and its inverse
   double mu;                // Coulomb friction
-  double shift;             // max(0, g)/h added to U_n: the gap closes at most within the step (IQS)
+  double shift;             // added to U_n: max(0, g)/h for a contact, the gap closes at most within the step (IQS)
   Vec3 r = Vec3::Zero();    // impulse on b, local (t, s, n)
   ContactStatus status = ContactStatus::open;
   // an intact bond point: a cohesive law with impulse caps a (tension) and c (shear) of the
-  // step, and a signed shift g/h that keeps the faces glued (physics.md O11)
-  enum Law { COULOMB, TRESCA, MOHR } law = COULOMB;
+  // step, or GLUED (an unbreakable bond: no caps)
+  enum Law { COULOMB, TRESCA, MOHR, GLUED } law = COULOMB;
   double cap_n = 0.0, cap_t = 0.0;
   int bond = -1;               // index of its bond, for the failure test
   bool capped = false;         // the last solve hit a cap (Tresca) or slid/opened (Mohr)
 };
 
-// LMGC90's 'Quad' convergence measures (physics.md §4.2), summed over one sweep's updates
+// LMGC90's 'Quad' convergence measures (doc/Howto_bcm.rst, "Convergence"), summed over one sweep's updates
 struct QuadSums {
   double n = 0, wr2 = 0, du2 = 0, du2r2 = 0, wrr = 0, dur = 0;
   void add(const QuadSums &o)

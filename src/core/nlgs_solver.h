@@ -1,0 +1,58 @@
+/* BCM core: the nonlinear Gauss-Seidel solver of one time step (doc/Howto_bcm.rst, "Solver"):
+   sweeps over the contact points until LMGC90's Quad norm passes the tolerance. What couples
+   the sweeps of several MPI ranks sits behind RankExchange, so the same loop runs serially in
+   the unit tests and in parallel in fix bcm/nscd. */
+#ifndef BCM_CORE_NLGS_SOLVER_H
+#define BCM_CORE_NLGS_SOLVER_H
+
+#include "core/nlgs.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace bcm {
+
+enum class SweepOrder { forward, alternate, random };
+
+struct NlgsOptions {
+  double tol = 1.0e-4;        // Quad norm tolerance
+  int max_sweeps = 1000;      // sweeps at the most
+  int check_every = 10;       // sweeps between convergence checks
+  double relax = 1.0;         // omega in (0, 1]
+  SweepOrder order = SweepOrder::alternate;
+  std::uint64_t seed = 12345;        // random order: the stream (seed, stream_index)
+  std::uint64_t stream_index = 0;    // e.g. the time step
+  // floors of |W R| and W R . R in the Quad norm: the contact set carrying (almost) nothing
+  // converges too
+  double wr_floor = 0.0, wrr_floor = 0.0;
+};
+
+struct NlgsResult {
+  int sweeps = 0;
+  double residual = 0.0;    // tol times the largest Quad ratio at the last check
+  bool converged = false;
+};
+
+// What couples ranks: called around every sweep, and to sum the convergence measures.
+// The serial exchange does nothing.
+class RankExchange {
+ public:
+  virtual ~RankExchange() = default;
+  virtual void begin_sweep(std::vector<SolverBody> &) {}
+  virtual void end_sweep(std::vector<SolverBody> &) {}
+  virtual void sum(double *, int) {}
+};
+
+// apply the contacts' starting impulses r (the warm start) to the bodies
+void apply_warm_start(const std::vector<SolverContact> &contacts, std::vector<SolverBody> &bodies,
+                      RankExchange &exchange);
+
+// sweep `contacts` in `order` (the forward order; alternate sweeps reverse it) until converged
+// or max_sweeps; npoints_global is the number of points over all ranks (0: nothing to solve)
+NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<int> &order,
+                      std::vector<SolverBody> &bodies, const NlgsOptions &options, RankExchange &exchange,
+                      long long npoints_global);
+
+}    // namespace bcm
+
+#endif

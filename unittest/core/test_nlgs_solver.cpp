@@ -1,0 +1,175 @@
+// The Gauss-Seidel solver of one time step, serially: a cube resting on the ground carries its
+// weight, a glued pair holds below its caps and opens at them, the sweep budget and the order
+// options behave as documented.
+#include "core/delassus.h"
+#include "core/nlgs_solver.h"
+
+#include <gtest/gtest.h>
+
+using namespace bcm;
+
+namespace {
+
+// bodies: 0 = a fixed body (the ground: zero inverse mass), 1.. = unit cubes of mass 1
+SolverBody cube()
+{
+  SolverBody b;
+  b.inv_mass = Mat3::Identity();
+  b.inv_inertia = Mat3::Identity() * 6.0;    // unit cube: I = m/6 per axis
+  return b;
+}
+
+SolverContact point(const std::vector<SolverBody> &bodies, int a, int b, const Vec3 &ra, const Vec3 &rb, const Vec3 &n)
+{
+  SolverContact c;
+  c.a = a, c.b = b, c.ra = ra, c.rb = rb, c.frame = contact_frame(n), c.mu = 0.5, c.shift = 0.0;
+  c.W = delassus(c.frame, body_response(bodies[a].inv_mass, bodies[a].inv_inertia, ra),
+                 body_response(bodies[b].inv_mass, bodies[b].inv_inertia, rb));
+  c.Winv = c.W.inverse();
+  return c;
+}
+
+// the four bottom corners of cube 1 (centre at the origin) on the ground body 0
+std::vector<SolverContact> cube_on_ground(const std::vector<SolverBody> &bodies)
+{
+  std::vector<SolverContact> c;
+  for (double x : {-0.5, 0.5})
+    for (double y : {-0.5, 0.5}) c.push_back(point(bodies, 0, 1, Vec3(x, y, -0.5), Vec3(x, y, -0.5), Vec3::UnitZ()));
+  return c;
+}
+
+std::vector<int> identity_order(std::size_t n)
+{
+  std::vector<int> o(n);
+  for (std::size_t k = 0; k < n; k++) o[k] = int(k);
+  return o;
+}
+
+Vec3 total_impulse(const std::vector<SolverContact> &contacts)
+{
+  Vec3 p = Vec3::Zero();
+  for (const auto &c : contacts) p += c.frame.transpose() * c.r;
+  return p;
+}
+
+// counts the calls of the solver to the exchange
+struct CountingExchange : RankExchange {
+  int begins = 0, ends = 0, sums = 0;
+  void begin_sweep(std::vector<SolverBody> &) override { begins++; }
+  void end_sweep(std::vector<SolverBody> &) override { ends++; }
+  void sum(double *, int) override { sums++; }
+};
+
+}    // namespace
+
+TEST(NlgsSolver, CubeOnTheGroundCarriesItsWeight)
+{
+  const double g = 9.81, h = 1e-3;
+  std::vector<SolverBody> bodies = {SolverBody(), cube()};
+  bodies[1].v = Vec3(0, 0, -g * h);    // free velocity after one step of gravity
+  auto contacts = cube_on_ground(bodies);
+  NlgsOptions opt;
+  opt.tol = 1e-8;
+  opt.check_every = 1;
+  RankExchange serial;
+  const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 4);
+  EXPECT_TRUE(res.converged);
+  EXPECT_LT(res.sweeps, opt.max_sweeps);
+  EXPECT_LT(res.residual, opt.tol);
+  // the ground gives the impulse m g h, straight up, and the cube stops without turning
+  EXPECT_NEAR(total_impulse(contacts).z(), g * h, 1e-8 * g * h);
+  EXPECT_NEAR(total_impulse(contacts).head<2>().norm(), 0.0, 1e-8 * g * h);
+  EXPECT_LT(bodies[1].v.norm(), 1e-8 * g * h);
+  EXPECT_LT(bodies[1].w.norm(), 1e-8 * g * h);
+}
+
+TEST(NlgsSolver, GluedPairHoldsBelowItsCapAndOpensAtIt)
+{
+  // cube 2 above cube 1, glued by the four corners of their shared face; cube 2 pulled up
+  for (const double pull : {0.5, 2.0}) {
+    std::vector<SolverBody> bodies = {SolverBody(), cube(), cube()};
+    bodies[1].inv_mass.setZero(), bodies[1].inv_inertia.setZero();    // the lower cube is held
+    bodies[2].v = Vec3(0, 0, pull);
+    std::vector<SolverContact> contacts;
+    for (double x : {-0.5, 0.5})
+      for (double y : {-0.5, 0.5}) {
+        SolverContact c = point(bodies, 1, 2, Vec3(x, y, 0.5), Vec3(x, y, -0.5), Vec3::UnitZ());
+        c.law = SolverContact::TRESCA;
+        c.cap_n = 0.25, c.cap_t = 0.25;    // the face holds an impulse of 1 in tension
+        contacts.push_back(c);
+      }
+    NlgsOptions opt;
+    opt.tol = 1e-10;
+    opt.check_every = 1;
+    RankExchange serial;
+    const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 4);
+    EXPECT_TRUE(res.converged);
+    if (pull < 1.0) {
+      EXPECT_NEAR(total_impulse(contacts).z(), -pull, 1e-9);    // holds: the cube stops
+      EXPECT_LT(bodies[2].v.norm(), 1e-9);
+      for (const auto &c : contacts) EXPECT_FALSE(c.capped);
+    } else {
+      EXPECT_NEAR(total_impulse(contacts).z(), -1.0, 1e-9);    // opens at its cap
+      EXPECT_NEAR(bodies[2].v.z(), pull - 1.0, 1e-9);
+      for (const auto &c : contacts) EXPECT_TRUE(c.capped);
+    }
+  }
+}
+
+TEST(NlgsSolver, StopsAtTheSweepBudgetAndCallsTheExchangeAroundEverySweep)
+{
+  std::vector<SolverBody> bodies = {SolverBody(), cube()};
+  bodies[1].v = Vec3(0.3, 0.1, -1.0);
+  auto contacts = cube_on_ground(bodies);
+  NlgsOptions opt;
+  opt.tol = 1e-300;    // cannot be met in rounding
+  opt.max_sweeps = 37;
+  opt.check_every = 10;
+  CountingExchange ex;
+  const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, ex, 4);
+  EXPECT_FALSE(res.converged);
+  EXPECT_EQ(res.sweeps, 37);
+  EXPECT_EQ(ex.begins, 37);
+  EXPECT_EQ(ex.ends, 37);
+  EXPECT_EQ(ex.sums, 4);    // at sweeps 10, 20, 30 and the last
+  apply_warm_start(contacts, bodies, ex);
+  EXPECT_EQ(ex.begins, 38);
+}
+
+TEST(NlgsSolver, NothingToSolveIsConverged)
+{
+  std::vector<SolverBody> bodies = {cube()};
+  std::vector<SolverContact> contacts;
+  RankExchange serial;
+  const NlgsResult res = nlgs_solve(contacts, {}, bodies, NlgsOptions(), serial, 0);
+  EXPECT_TRUE(res.converged);
+  EXPECT_EQ(res.sweeps, 0);
+}
+
+TEST(NlgsSolver, EveryOrderReachesTheSameImpulseAndRandomIsReproducible)
+{
+  const double g = 9.81, h = 1e-3;
+  Vec3 p[3], vrand[2];
+  const SweepOrder orders[3] = {SweepOrder::forward, SweepOrder::alternate, SweepOrder::random};
+  for (int run = 0; run < 4; run++) {
+    std::vector<SolverBody> bodies = {SolverBody(), cube()};
+    // slow enough for friction to stop it within the step: the total impulse is determined
+    bodies[1].v = Vec3(0.001, -0.0005, -g * h);
+    bodies[1].w = Vec3(0.0, 0.0, 0.001);
+    auto contacts = cube_on_ground(bodies);
+    NlgsOptions opt;
+    opt.tol = 1e-9;
+    opt.check_every = 1;
+    opt.order = orders[std::min(run, 2)];
+    opt.seed = 7;
+    RankExchange serial;
+    EXPECT_TRUE(nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 4).converged);
+    if (run < 3) p[run] = total_impulse(contacts);
+    if (run >= 2) vrand[run - 2] = bodies[1].v;
+  }
+  // the cube stops: the impulse is minus its momentum, whatever the order
+  for (int k = 0; k < 3; k++) EXPECT_NEAR((p[k] - Vec3(-0.001, 0.0005, g * h)).norm(), 0.0, 1e-7 * g * h);
+  EXPECT_NEAR((p[1] - p[0]).norm(), 0.0, 1e-7 * g * h);
+  EXPECT_NEAR((p[2] - p[0]).norm(), 0.0, 1e-7 * g * h);
+  EXPECT_EQ(vrand[0], vrand[1]);    // the same seed and stream: the same sweeps, bit for bit
+}
