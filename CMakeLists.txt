@@ -13,6 +13,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(BCM_ENABLE_TESTS "Build the BCM unit and integration tests" ON)
+option(BCM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(BCM_SANITIZE)
+  set(_bcm_san "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined")
+  string(APPEND CMAKE_CXX_FLAGS " ${_bcm_san}")
+  string(APPEND CMAKE_C_FLAGS " ${_bcm_san}")
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " -fsanitize=address,undefined")
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")
+endif()
 set(LAMMPS_SOURCE_DIR "" CACHE PATH
     "LAMMPS source tree (the folder holding cmake/ and src/); empty: fetch the pinned Debian source")
 

@@ -1,4 +1,4 @@
-/* BCM core: the one-point problem of an intact bond point (physics.md §1.4b, §4.3).
+/* BCM core: the one-point problem of an intact bond point (doc/Howto_bcm.rst, "Bonds").
    Cohesive Tresca: the point is glued (U = 0) while its impulse stays inside
    K = {R_n >= -a} x {|R_t| <= c}, a = C_t s h, c = C_s s h; on the boundary of K the impulse is
    capped and the point may open or slip: R = argmin_{R in K} 1/2 R.W R + b.R (exact, by active
@@ -15,7 +15,7 @@ enum class BondStatus { glued, tension_capped, shear_capped, both_capped };
 
 BondStatus cohesive_tresca(const Mat3 &W, const Mat3 &Winv, const Vec3 &b, double a, double c, Vec3 &r);
 
-// Mohr-Coulomb variant of LMGC90 (IQS_MOHR_DS_CLB, physics.md §1.4c): Signorini-Coulomb on the
+// Mohr-Coulomb variant of LMGC90 (IQS_MOHR_DS_CLB): Signorini-Coulomb on the
 // shifted impulse R + (0, 0, a) with friction c / a. Returns true while the point sticks.
 bool cohesive_mohr_coulomb(const Mat3 &W, const Mat3 &Winv, const Vec3 &b, double a, double c, Vec3 &r);
 

@@ -1,5 +1,5 @@
 /* BCM core: a convex cell placed in the world, with what contact detection needs: face planes
-   and edges with their two faces (for the Gauss-map test of edge pairs, algorithms.md §1.4). */
+   and edges with their two faces (for the Gauss-map test of edge pairs, doc/Howto_bcm.rst, "Contact detection"). */
 #ifndef BCM_CORE_CONVEX_BODY_H
 #define BCM_CORE_CONVEX_BODY_H
 

@@ -1,4 +1,4 @@
-/* BCM core: the 3x3 Delassus block of one contact point (physics.md §1.2):
+/* BCM core: the 3x3 Delassus block of one contact point (doc/Howto_bcm.rst, "Contact law"):
    W = P [ iM_a + iM_b - [r_a]x iI_a [r_a]x - [r_b]x iI_b [r_b]x ] P^T, P = rows (t, s, n). */
 #ifndef BCM_CORE_DELASSUS_H
 #define BCM_CORE_DELASSUS_H

@@ -1,4 +1,4 @@
-/* BCM core: a grain cut into n_cl cells with disorder lambda (physics.md §2.2, algorithms.md §6).
+/* BCM core: a grain cut into n_cl cells with disorder lambda (doc/Howto_bcm.rst, "Grains and cells").
 
    Seeds: a centroidal Voronoi tessellation (Lloyd) of the grain is the regular reference; then
    seed k is moved to s_k + lambda (y - s_k), y uniform in its own CVT cell. lambda = 0 keeps
@@ -20,7 +20,7 @@ struct CutOptions {
   double disorder = 0.25;            // lambda in [0, 1]
   int lloyd_max_iterations = 40;
   double lloyd_tolerance = 1.0e-3;   // largest seed move, relative to l = (V/n_cl)^(1/3)
-  double min_cell_volume = 1.0e-3;   // relative to the grain volume (physics.md §2.2 step 5)
+  double min_cell_volume = 1.0e-3;   // relative to the grain volume
   double min_face_area = 1.0e-6;     // relative to l^2
   double min_seed_distance = 1.0e-3; // relative to l
   int max_attempts = 200;            // tessellations tried before giving up

@@ -1,4 +1,4 @@
-/* BCM core: parent grain shapes (physics.md §2.1). */
+/* BCM core: parent grain shapes (doc/Howto_bcm.rst, "Grains and cells"). */
 #ifndef BCM_CORE_GRAIN_SHAPE_H
 #define BCM_CORE_GRAIN_SHAPE_H
 

@@ -12,7 +12,7 @@ struct MassProperties {
   Mat3 inertia = Mat3::Zero();    // about the centroid, for unit density
 };
 
-// Exact for any closed polyhedron with consistently oriented planar faces (physics.md §2.2):
+// Exact for any closed polyhedron with consistently oriented planar faces:
 // each face is fanned into triangles, each triangle closed into a tetrahedron with a reference
 // point; signed volumes make the decomposition valid for any reference point.
 MassProperties mass_properties(const Polyhedron &p);

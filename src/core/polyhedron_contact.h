@@ -1,5 +1,5 @@
 /* BCM core: contact points between two convex cells, and between a cell and a plane
-   (algorithms.md §1.4): separating axes (face normals of both, edge pairs that form a face of
+   (doc/Howto_bcm.rst, "Contact detection"): separating axes (face normals of both, edge pairs that form a face of
    the Minkowski difference), then clipping of the incident face by the reference face. At most
    4 points, each with its own gap along the contact normal. */
 #ifndef BCM_CORE_POLYHEDRON_CONTACT_H

@@ -1,4 +1,4 @@
-/* BCM core: rigid-body kinematics of the Moreau-Jean theta-method (physics.md §1.3). */
+/* BCM core: rigid-body kinematics of the Moreau-Jean theta-method (doc/Howto_bcm.rst, "Time step"). */
 #ifndef BCM_CORE_RIGID_MOTION_H
 #define BCM_CORE_RIGID_MOTION_H
 
@@ -9,7 +9,7 @@
 namespace bcm {
 
 // orientation after turning at constant angular velocity w (world frame) for dt: the
-// exponential map, exact for the rotation it represents (physics.md O12)
+// exponential map, exact for the rotation it represents
 inline Quat rotated(const Quat &q, const Vec3 &w, double dt)
 {
   const double angle = w.norm() * dt;

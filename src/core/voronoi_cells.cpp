@@ -1,5 +1,5 @@
 /* BCM core: Voronoi cells of seeds inside a convex grain, by half-space clipping with named
-   vertices (algorithms.md §6.2, the "custom clipper" route). */
+   vertices (doc/Howto_bcm.rst, "Grains and cells"). */
 #include "core/voronoi_cells.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-/* BCM core: the Voronoi cells of a set of seeds, clipped to a convex grain (algorithms.md §6.2).
+/* BCM core: the Voronoi cells of a set of seeds, clipped to a convex grain (doc/Howto_bcm.rst, "Grains and cells").
    Each cell is the grain cut by the bisector half-spaces of its seed. Every vertex is named by
    the sites (seeds and grain faces) it is equidistant from / lies on, and its coordinates are
    computed once from that name, so two cells that share a face share it bit for bit. */
