@@ -7,6 +7,7 @@
 
 #include "bcm_walls.h"
 
+#include "atom.h"
 #include "domain.h"
 #include "error.h"
 #include "input.h"
@@ -49,7 +50,9 @@ int BCMWalls::parse(int iarg, int narg, char **arg)
     if (iarg >= narg) utils::missing_cmd_args(FLERR, style + " wall " + kind, error);
     if (utils::strmatch(arg[iarg], "^v_")) w.var = arg[iarg] + 2;
     else w.value = utils::numeric(FLERR, arg[iarg], false, lmp);
-    if (w.style == STRESS && w.var.empty() && !(w.value >= 0.0))
+    if (w.var.empty() && !std::isfinite(w.value))
+      error->all(FLERR, "Fix {} wall {} {} {} is not a finite number", style, face, kind, w.value);
+    if (w.style == STRESS && w.var.empty() && w.value < 0.0)
       error->all(FLERR, "Fix {} wall {} stress {} is negative: a wall can only push", style, face, w.value);
     iarg++;
   } else {
@@ -85,14 +88,51 @@ void BCMWalls::init(double default_mass)
   }
 }
 
-void BCMWalls::setup()
+void BCMWalls::setup(int groupbit)
 {
-  for (auto &w : walls) {
-    const double t = target(w);
-    if (w.style == STRESS && !(t >= 0.0))
-      error->all(FLERR, "Fix {} wall stress {} is negative: a wall can only push", style, t);
+  for (const auto &w : walls) {
+    const int d = w.dim;
+    if (domain->periodicity[d])
+      error->all(FLERR, "Fix {} wall {} is on a periodic axis: use a non-periodic boundary there", style, name(w));
+    // boundary 'f': the box does not move, a wall outside it touches nothing
+    const double lo = domain->boxlo[d], hi = domain->boxhi[d], eps = 1e-12 * (hi - lo);
+    if (domain->boundary[d][w.side < 0 ? 0 : 1] == 1 && (w.position < lo - eps || w.position > hi + eps))
+      error->all(FLERR, "Fix {} wall {} at {} is outside the box [{}, {}]", style, name(w), w.position, lo, hi);
+    for (const auto &o : walls)
+      if (o.dim == d && w.side < 0 && o.side > 0 && !(w.position < o.position))
+        error->all(FLERR, "Fix {} walls {} at {} and {} at {} are crossed: lo must be below hi", style, name(w),
+                   w.position, name(o), o.position);
+    check_target(w, target(w));
     if (w.style == STRESS && !(area(w) > 0.0)) error->all(FLERR, "Fix {} stress wall has no area", style);
   }
+  // every cell starts on the side of each wall where the cells belong
+  for (const auto &w : walls) {
+    const Vec3 n = -w.side * Vec3::Unit(w.dim);
+    const double offset = n.dot(w.position * Vec3::Unit(w.dim));
+    tagint bad = MAXTAGINT, bad_all;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((atom->mask[i] & groupbit) && n.dot(Vec3(atom->x[i][0], atom->x[i][1], atom->x[i][2])) < offset)
+        bad = std::min(bad, atom->tag[i]);
+    MPI_Allreduce(&bad, &bad_all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    if (bad_all != MAXTAGINT)
+      error->all(FLERR, "Fix {} wall {} at {}: cell {} starts on the wrong side of it", style, name(w), w.position,
+                 bad_all);
+  }
+}
+
+std::string BCMWalls::name(const Wall &w)
+{
+  return std::string(1, "xyz"[w.dim]) + (w.side < 0 ? "lo" : "hi");
+}
+
+void BCMWalls::check_target(const Wall &w, double value) const
+{
+  if (w.style == FIXED) return;
+  const char *what = w.style == STRESS ? "stress" : "velocity";
+  if (!std::isfinite(value))
+    error->all(FLERR, "Fix {} wall {} {} {} is not a finite number", style, name(w), what, value);
+  if (w.style == STRESS && value < 0.0)
+    error->all(FLERR, "Fix {} wall stress {} is negative: a wall can only push", style, value);
 }
 
 double BCMWalls::target(const Wall &w) const
@@ -126,12 +166,15 @@ void BCMWalls::predict(double h, double theta, int first, std::vector<bcm::Solve
     const int iw = first + int(k);
     w.pos_m = w.position + (1.0 - theta) * h * w.velocity;
     const Vec3 axis = Vec3::Unit(w.dim);
-    if (w.style == MOVING) w.velocity = target(w);
-    else if (w.style == FIXED) w.velocity = 0.0;
-    else {
+    if (w.style == MOVING) {
+      w.velocity = target(w);
+      check_target(w, w.velocity);
+    } else if (w.style == FIXED) {
+      w.velocity = 0.0;
+    } else {
       // the imposed stress pushes the wall into the sample: force -side sigma A along its axis
       const double sigma = target(w);
-      if (!(sigma >= 0.0)) error->all(FLERR, "Fix {} wall stress {} is negative: a wall can only push", style, sigma);
+      check_target(w, sigma);
       inv_mass[iw] = axis * axis.transpose() / w.mass;
       w.velocity += h * (-w.side * sigma * area(w)) / w.mass;
     }

@@ -44,8 +44,9 @@ class BCMWalls : protected Pointers {
 
   // variables found; stress walls without a mass get `default_mass`
   void init(double default_mass);
-  // the stresses of the first step are valid and each stress wall has an area
-  void setup();
+  // the walls stand on non-periodic axes, in the box, lo below hi, with every cell of the
+  // group on their inner side; the prescribed values are finite, stresses >= 0, areas > 0
+  void setup(int groupbit);
 
   // the walls' bodies bodies[first + k] at the detection configuration of a step of h
   void predict(double h, double theta, int first, std::vector<bcm::SolverBody> &bodies,
@@ -76,6 +77,8 @@ class BCMWalls : protected Pointers {
   std::string style;    // of the fix, for messages
   std::vector<Wall> walls;
   double target(const Wall &w) const;
+  void check_target(const Wall &w, double value) const;
+  static std::string name(const Wall &w);
   double area(const Wall &w) const;
 };
 

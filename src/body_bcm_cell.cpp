@@ -14,6 +14,7 @@
 #include "core/polyhedron_check.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -443,4 +444,27 @@ BodyBCMCell *BodyBCMCell::of(Atom *atom)
 {
   auto *avec = dynamic_cast<AtomVecBody *>(atom->style_match("body"));
   return avec ? dynamic_cast<BodyBCMCell *>(avec->bptr) : nullptr;
+}
+
+void BodyBCMCell::check_face_neighbors() const
+{
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (atom->body[i] < 0) continue;
+    const tagint me = atom->tag[i];
+    const std::vector<int> nb = face_neighbors(atom->body[i]);
+    for (std::size_t f = 0; f < nb.size(); f++) {
+      const tagint t = nb[f];
+      if (t == 0) continue;
+      if (t == me) error->one(FLERR, "Cell {}: face {} names the cell itself as its neighbour", me, f + 1);
+      if (t > atom->map_tag_max)
+        error->one(FLERR, "Cell {}: face {} names neighbour {}, which is no atom (the largest ID is {})", me, f + 1, t,
+                   atom->map_tag_max);
+      const int j = atom->map(t);
+      if (j < 0 || atom->body[j] < 0) continue;    // out of reach: a fragment gone
+      const std::vector<int> back = face_neighbors(atom->body[j]);
+      if (std::find(back.begin(), back.end(), int(me)) == back.end())
+        error->one(FLERR, "Cell {}: face {} names cell {} as its neighbour, but no face of cell {} names cell {}", me,
+                   f + 1, t, t, me);
+    }
+  }
 }

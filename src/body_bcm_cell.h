@@ -50,6 +50,9 @@ class BodyBCMCell : public Body {
   bcm::Polyhedron lab_shape(int ibonus) const;     // lab frame, at the atom's position
   double volume(int ibonus) const;
   std::vector<int> face_neighbors(int ibonus) const;    // per face: atom ID across it, 0 if none
+  // the owned cells' face neighbour IDs name atoms, never the cell itself, and every neighbour
+  // within reach names the cell back (Error::one otherwise)
+  void check_face_neighbors() const;
   // give atom ilocal (a body atom without a shape yet) the shape `lab` (lab frame) of density
   // `rho` and per face the ID of the cell across it (0: none): sets x to the centroid, rmass,
   // radius, quat and principal inertia

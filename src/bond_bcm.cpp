@@ -14,7 +14,10 @@
 #include "neighbor.h"
 #include "update.h"
 
+#include "core/convex_body.h"
+
 #include <algorithm>
+#include <cmath>
 
 #include <cstring>
 
@@ -46,6 +49,7 @@ void BondBCM::allocate()
   const int n = atom->nbondtypes + 1;
   memory->create(ct, n, "bond:ct");
   memory->create(cs, n, "bond:cs");
+
   memory->create(law, n, "bond:law");
   memory->create(breakable, n, "bond:breakable");
   memory->create(setflag, n, "bond:setflag");
@@ -67,7 +71,7 @@ void BondBCM::settings(int narg, char **arg)
     if (fp) fclose(fp);
     fp = fopen(logfile.c_str(), "w");
     if (!fp) error->one(FLERR, "Cannot open bond_style bcm log file {}: {}", logfile, utils::getsyserror());
-    fputs("# broken bonds: step atom-ID atom-ID grain mode(1=tension,2=shear) F_n F_t x y z\n", fp);
+    fputs("# broken bonds: step atom-ID atom-ID grain mode(1=tension,2=shear) F_n F_t S F/(C*S) x y z\n", fp);
   }
 }
 
@@ -80,7 +84,7 @@ void BondBCM::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[0], 1, atom->nbondtypes, ilo, ihi, error);
   const double ct_one = utils::numeric(FLERR, arg[1], false, lmp);
   const double cs_one = utils::numeric(FLERR, arg[2], false, lmp);
-  if (!(ct_one > 0.0) || !(cs_one > 0.0))
+  if (!(ct_one > 0.0) || !(cs_one > 0.0) || !std::isfinite(ct_one) || !std::isfinite(cs_one))
     error->all(FLERR, "Bond_style bcm strengths must be positive, got C_t = {}, C_s = {}", ct_one, cs_one);
   int law_one = TRESCA, breakable_one = 1;
   for (int iarg = 3; iarg < narg; iarg++) {
@@ -151,13 +155,18 @@ int BondBCM::failure(int type, double area, double fn, double ft, bool capped) c
   return rt >= rs ? TENSION : SHEAR;
 }
 
+double BondBCM::load_ratio(int type, double area, double fn, double ft) const
+{
+  return std::max(-fn / (ct[type] * area), ft / (cs[type] * area));
+}
+
 bigint BondBCM::process_broken(const std::vector<Broken> &mine)
 {
-  constexpr int NB = 10;    // doubles per broken bond
+  constexpr int NB = 11;    // doubles per broken bond
   std::vector<double> buf;
   for (const auto &b : mine)
-    buf.insert(buf.end(), {double(b.a), double(b.b), double(b.grain), double(b.mode), b.fn, b.ft, b.x[0], b.x[1],
-                           b.x[2], 0.0});
+    buf.insert(buf.end(), {double(b.a), double(b.b), double(b.grain), double(b.mode), b.fn, b.ft, b.area,
+                           load_ratio(b.type, b.area, b.fn, b.ft), b.x[0], b.x[1], b.x[2]});
   int n = int(buf.size());
   std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
   MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
@@ -173,8 +182,9 @@ bigint BondBCM::process_broken(const std::vector<Broken> &mine)
     const int mode = int(all[m + 3]);
     (mode == TENSION ? lost_tension : lost_shear)++;
     if (fp)
-      utils::print(fp, "{} {} {} {} {} {:.8g} {:.8g} {:.10g} {:.10g} {:.10g}\n", update->ntimestep, ta, tb,
-                   tagint(all[m + 2]), mode, all[m + 4], all[m + 5], all[m + 6], all[m + 7], all[m + 8]);
+      utils::print(fp, "{} {} {} {} {} {:.8g} {:.8g} {:.8g} {:.8g} {:.10g} {:.10g} {:.10g}\n", update->ntimestep, ta,
+                   tb, tagint(all[m + 2]), mode, all[m + 4], all[m + 5], all[m + 6], all[m + 7], all[m + 8], all[m + 9],
+                   all[m + 10]);
     for (const tagint t : {ta, tb}) {
       const int i = atom->map(t);
       if (i >= 0 && i < atom->nlocal) remove_bond(i, t == ta ? tb : ta);
@@ -263,4 +273,57 @@ void *BondBCM::extract(const char *str, int &dim)
   if (strcmp(str, "ct") == 0) return (void *) ct;
   if (strcmp(str, "cs") == 0) return (void *) cs;
   return nullptr;
+}
+
+void BondBCM::check_faces(double alert) const
+{
+  const double COS_MAX_ANGLE = std::cos(10.0 * M_PI / 180.0);
+  const BodyBCMCell *cells = BodyBCMCell::of(atom);
+  const tagint *tag = atom->tag;
+  // no bond twice: the pairs of every rank, gathered once per run
+  std::vector<tagint> mine;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < atom->num_bond[i]; k++)
+      if (atom->bond_type[i][k] > 0)
+        mine.insert(mine.end(), {std::min(tag[i], atom->bond_atom[i][k]), std::max(tag[i], atom->bond_atom[i][k])});
+  int n = int(mine.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<tagint> all(displs.back() + counts.back());
+  MPI_Allgatherv(mine.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(), displs.data(), MPI_LMP_TAGINT, world);
+  std::vector<std::pair<tagint, tagint>> pairs;
+  for (std::size_t k = 0; k + 1 < all.size(); k += 2) pairs.emplace_back(all[k], all[k + 1]);
+  std::sort(pairs.begin(), pairs.end());
+  for (std::size_t k = 1; k < pairs.size(); k++)
+    if (pairs[k] == pairs[k - 1])
+      error->all(FLERR, "Bond {}-{} is listed twice: a face carries one bond", pairs[k].first, pairs[k].second);
+
+  // the faces the neighbour IDs name coincide
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < atom->num_bond[i]; k++) {
+      if (atom->bond_type[i][k] <= 0) continue;
+      const tagint ta = tag[i], tb = atom->bond_atom[i][k];
+      const int j = atom->map(tb);
+      if (j < 0) error->one(FLERR, "Bond {}-{}: atom {} is missing", ta, tb, tb);
+      if (atom->body[i] < 0 || atom->body[j] < 0) error->one(FLERR, "Bond {}-{}: both atoms must be cells", ta, tb);
+      const std::vector<int> na = cells->face_neighbors(atom->body[i]), nb = cells->face_neighbors(atom->body[j]);
+      const int fa = int(std::find(na.begin(), na.end(), int(tb)) - na.begin());
+      const int fb = int(std::find(nb.begin(), nb.end(), int(ta)) - nb.begin());
+      if (fa == int(na.size()) || fb == int(nb.size()))
+        error->one(FLERR, "Bond {}-{}: the cells share no face (their shapes need face neighbour IDs, as "
+                   "create_grains writes them)", ta, tb);
+      const double *xa = atom->x[i], *xb = atom->x[j];
+      const bcm::ConvexBody A = bcm::convex_body(cells->lab_shape(atom->body[i]), bcm::Vec3(xa[0], xa[1], xa[2]));
+      const bcm::ConvexBody B = bcm::convex_body(cells->lab_shape(atom->body[j]), bcm::Vec3(xb[0], xb[1], xb[2]));
+      double dmax = 0.0;
+      for (int v : A.faces[fa]) dmax = std::max(dmax, std::fabs(B.normal[fb].dot(A.vertices[v]) - B.offset[fb]));
+      // loose bounds: an intact face may have opened on one side (capped points) in a run before
+      if (A.normal[fa].dot(B.normal[fb]) > -COS_MAX_ANGLE || dmax > alert ||
+          std::fabs(A.area[fa] - B.area[fb]) > 1e-3 * A.area[fa])
+        error->one(FLERR,
+                   "Bond {}-{}: face {} of cell {} and face {} of cell {}, named by their neighbour IDs, do not "
+                   "coincide (a vertex {:.3g} from the other plane, alert distance {:.3g}; areas {:.6g} and {:.6g})",
+                   ta, tb, fa + 1, ta, fb + 1, tb, dmax, alert, A.area[fa], B.area[fb]);
+    }
 }

@@ -48,22 +48,28 @@ class BondBCM : public Bond {
   // impulse caps of a step h
   struct PointLaw {
     bcm::SolverContact::Law law;
-    double cap_n, cap_t;
+    double cap_n, cap_t;    // impulse caps of the step
   };
   PointLaw point_law(int type, double area, int npoints, double h) const;
   // the failure mode of a face from its force: normal fn (> 0 compression), tangential ft;
   // `capped`: a point hit its cap (mohr: slipped or opened)
   int failure(int type, double area, double fn, double ft, bool capped) const;
+  // the larger of -F_n / (C_t S) and F_t / (C_s S): 1 at failure
+  double load_ratio(int type, double area, double fn, double ft) const;
 
   struct Broken {
     tagint a, b, grain;
-    int mode;
-    double fn, ft;
+    int type, mode;
+    double fn, ft, area;
     double x[3];    // face centroid
   };
   // this rank's broken bonds of the step: every rank removes all of them from its atoms and
   // special lists, they are counted and logged; returns the number over all ranks
   bigint process_broken(const std::vector<Broken> &mine);
+
+  // every intact bond is listed once and joins two faces that coincide, as the cells' face
+  // neighbour IDs name them: no vertex of one face farther than `alert` from the other's plane
+  void check_faces(double alert) const;
 
   bigint initial_bonds() const { return nb0; }
   bigint lost_in_tension() const { return lost_tension; }

@@ -30,6 +30,11 @@
 using namespace LAMMPS_NS;
 
 namespace {
+constexpr int MAX_SHAPE_ITEMS = 100000;           // vertices or faces in a grain shape file
+constexpr bigint MAX_SITES_VISITED = 100000000;    // lattice sites tried before giving up
+}    // namespace
+
+namespace {
 struct Grain {
   bcm::Vec3 site;
   bcm::CutGrain cut;
@@ -138,7 +143,11 @@ void CreateGrains::command(int narg, char **arg)
   //     sample does not depend on the number of ranks
   region->init();
   region->prematch();
-  const std::vector<bcm::Vec3> sites = lattice_sites(region, spacing, 0.5 * dmax);
+  // sizes before anything is allocated: the atom IDs, then the lattice
+  if (double(ngrains) * cut.cells >= double(MAXSMALLINT))
+    error->all(FLERR, "Create_grains: {} grains of {} cells are more cells than 32-bit atom IDs can number", ngrains,
+               cut.cells);
+  const std::vector<bcm::Vec3> sites = lattice_sites(region, spacing, 0.5 * dmax, ngrains);
   if (bigint(sites.size()) < ngrains)
     error->all(FLERR,
                "Create_grains: only {} grains of diameter {} fit in region {} on a lattice of spacing {} "
@@ -157,7 +166,13 @@ void CreateGrains::command(int narg, char **arg)
     bcm::Polyhedron shape =
         shapefile.empty() ? bcm::random_sphere_hull(nvertices, d, rng) : bcm::scaled_to_diameter(fileshape, d);
     shape = bcm::transformed(shape, bcm::random_rotation(rng), s);
-    Grain grain{s, bcm::cut_grain(shape, cut, rng), bcm::mass_properties(shape).volume};
+    bcm::CutGrain cells_of_grain;
+    try {
+      cells_of_grain = bcm::cut_grain(shape, cut, rng);
+    } catch (const std::exception &e) {
+      error->one(FLERR, "Create_grains could not cut grain {}: {}", g + 1, e.what());
+    }
+    Grain grain{s, std::move(cells_of_grain), bcm::mass_properties(shape).volume};
     if (!grain.cut.cells.error.empty())
       error->one(FLERR, "Create_grains could not cut grain {}: {}", g + 1, grain.cut.cells.error);
     mine.push_back(std::move(grain));
@@ -274,7 +289,7 @@ void CreateGrains::command(int narg, char **arg)
    bounding sphere is inside the region and the box
 ------------------------------------------------------------------------- */
 
-std::vector<bcm::Vec3> CreateGrains::lattice_sites(Region *region, double pitch, double radius)
+std::vector<bcm::Vec3> CreateGrains::lattice_sites(Region *region, double pitch, double radius, bigint wanted)
 {
   double lo[3], hi[3];
   for (int d = 0; d < 3; d++) lo[d] = domain->boxlo[d], hi[d] = domain->boxhi[d];
@@ -283,8 +298,9 @@ std::vector<bcm::Vec3> CreateGrains::lattice_sites(Region *region, double pitch,
     lo[1] = std::max(lo[1], region->extent_ylo), hi[1] = std::min(hi[1], region->extent_yhi);
     lo[2] = std::max(lo[2], region->extent_zlo), hi[2] = std::min(hi[2], region->extent_zhi);
   }
-  int n[3];
-  for (int d = 0; d < 3; d++) n[d] = std::max(0, int(std::floor((hi[d] - lo[d]) / pitch)));
+  // sites per axis, capped: only the first `wanted` sites are kept
+  bigint n[3];
+  for (int d = 0; d < 3; d++) n[d] = bigint(std::min(std::max(0.0, std::floor((hi[d] - lo[d]) / pitch)), 1.0e15));
   // directions probing the sphere: the 6 axes, 12 edge and 8 corner diagonals
   std::vector<bcm::Vec3> probe;
   for (int a = -1; a <= 1; a++)
@@ -292,9 +308,14 @@ std::vector<bcm::Vec3> CreateGrains::lattice_sites(Region *region, double pitch,
       for (int c = -1; c <= 1; c++)
         if (a || b || c) probe.push_back(bcm::Vec3(a, b, c).normalized() * radius);
   std::vector<bcm::Vec3> sites;
-  for (int k = 0; k < n[2]; k++)
-    for (int j = 0; j < n[1]; j++)
-      for (int i = 0; i < n[0]; i++) {
+  bigint visited = 0;
+  for (bigint k = 0; k < n[2] && bigint(sites.size()) < wanted; k++)
+    for (bigint j = 0; j < n[1] && bigint(sites.size()) < wanted; j++)
+      for (bigint i = 0; i < n[0] && bigint(sites.size()) < wanted; i++) {
+        if (++visited > MAX_SITES_VISITED)
+          error->all(FLERR, "Create_grains: {} of the {} grains found a place in region {} after {} lattice sites "
+                     "(spacing {}): use a larger diameter or a region that fills its bounding box", sites.size(),
+                     wanted, region->id, MAX_SITES_VISITED, pitch);
         const bcm::Vec3 x(lo[0] + (i + 0.5) * pitch, lo[1] + (j + 0.5) * pitch, lo[2] + (k + 0.5) * pitch);
         bool ok = region->match(x[0], x[1], x[2]);
         for (int d = 0; d < 3; d++) ok = ok && x[d] - radius >= domain->boxlo[d] && x[d] + radius <= domain->boxhi[d];
@@ -321,32 +342,45 @@ bcm::Polyhedron CreateGrains::read_shape(const std::string &file)
     FILE *fp = utils::open_potential(file, lmp, nullptr);
     if (!fp) error->one(FLERR, "Cannot open create_grains shape file {}: {}", file, utils::getsyserror());
     char line[1024];
+    int lineno = 0;
     auto next = [&]() -> std::string {
       while (fgets(line, sizeof(line), fp)) {
+        lineno++;
         std::string s = utils::trim(utils::trim_comment(line));
         if (!s.empty()) return s;
       }
       return "";
     };
+    auto count = [&](ValueTokenizer &t, const char *what) {
+      const int n = t.next_int();
+      if (n < 4 || n > MAX_SHAPE_ITEMS)
+        throw TokenizerException(fmt::format("{} {} is not in 4..{}", what, n, MAX_SHAPE_ITEMS), "");
+      return n;
+    };
     try {
       ValueTokenizer head(next());
       if (head.next_string() != "vertices") throw TokenizerException("expected 'vertices N'", "");
-      nv = head.next_int();
+      nv = count(head, "vertices");
       for (int v = 0; v < nv; v++) {
         ValueTokenizer t(next());
-        for (int d = 0; d < 3; d++) xyz.push_back(t.next_double());
+        for (int d = 0; d < 3; d++) {
+          const double x = t.next_double();
+          if (!std::isfinite(x)) throw TokenizerException(fmt::format("{} is not a finite number", x), "");
+          xyz.push_back(x);
+        }
       }
       ValueTokenizer fhead(next());
       if (fhead.next_string() != "faces") throw TokenizerException("expected 'faces M'", "");
-      nf = fhead.next_int();
+      nf = count(fhead, "faces");
       for (int f = 0; f < nf; f++) {
         ValueTokenizer t(next());
         const int n = t.next_int();
+        if (n < 3 || n > nv) throw TokenizerException(fmt::format("a face of {} vertices (3..{})", n, nv), "");
         faces.push_back(n);
         for (int k = 0; k < n; k++) faces.push_back(t.next_int());
       }
     } catch (TokenizerException &e) {
-      error->one(FLERR, "Create_grains shape file {}: {}", file, e.what());
+      error->one(FLERR, "Create_grains shape file {} line {}: {}", file, lineno, e.what());
     }
     fclose(fp);
   }

@@ -30,7 +30,8 @@ class CreateGrains : public Command {
 
  private:
   bcm::Polyhedron read_shape(const std::string &file);
-  std::vector<bcm::Vec3> lattice_sites(class Region *region, double pitch, double radius);
+  // the first `wanted` lattice sites where a grain of that radius fits (all if fewer)
+  std::vector<bcm::Vec3> lattice_sites(class Region *region, double pitch, double radius, bigint wanted);
 };
 
 }    // namespace LAMMPS_NS

@@ -164,6 +164,8 @@ void FixBCMNSCD::init()
   if (domain->dimension != 3) error->all(FLERR, "Fix bcm/nscd requires a 3d simulation");
   if (!comm->ghost_velocity) error->all(FLERR, "Fix bcm/nscd requires ghost velocities: use comm_modify vel yes");
   if (utils::strmatch(update->integrate_style, "^respa")) error->all(FLERR, "Fix bcm/nscd does not support run_style respa");
+  if (!(update->dt > 0.0) || !std::isfinite(update->dt))
+    error->all(FLERR, "Fix bcm/nscd needs a positive time step, got timestep {}", update->dt);
 
   bond = dynamic_cast<BondBCM *>(force->bond_match("bcm"));
   if (force->bond && !bond) error->all(FLERR, "Fix bcm/nscd works with bond_style bcm only");
@@ -207,7 +209,11 @@ void FixBCMNSCD::init_list(int, NeighList *ptr)
 
 void FixBCMNSCD::setup(int)
 {
-  walls->setup();
+  walls->setup(groupbit);
+  if (bond) {
+    cells->check_face_neighbors();
+    bond->check_faces(settings.alert);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -233,7 +239,9 @@ void FixBCMNSCD::post_force(int)
 
   store_velocities();
   walls->collect_forces(contacts, atom->nlocal + atom->nghost, bodies, update->dt);
-  if (bond) break_bonds();
+  // bonds are decided on converged steps only: an unconverged iterate's forces are not the
+  // solution, and its failures would be arbitrary
+  if (bond && res.converged) break_bonds();
   store_history();
 
   const double t2 = platform::walltime();
@@ -441,7 +449,8 @@ bcm::NlgsResult FixBCMNSCD::solve()
     const bcm::SolverBody &a = bodies[c.a], &b = bodies[c.b];
     c.W = bcm::delassus(c.frame, bcm::body_response(a.inv_mass, a.inv_inertia, c.ra),
                         bcm::body_response(b.inv_mass, b.inv_inertia, c.rb));
-    // a bond point is slightly compliant: glued faces are hyperstatic
+    // a bond point is slightly compliant within the sweeps (a proximal term: the converged
+    // solution is that of rigid bonds): glued faces are hyperstatic
     if (c.law != bcm::SolverContact::COULOMB) c.W += settings.regularize * (c.W.trace() / 3.0) * Mat3::Identity();
     c.Winv = c.W.inverse();
     keys[k] = {c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1), tag[c.b]};
@@ -495,7 +504,8 @@ void FixBCMNSCD::break_bonds()
     const int mode = bond->failure(bi.type, bi.area, fn, ft, capped[k]);
     if (mode == BondBCM::INTACT) continue;
     const tagint grain = atom->molecule ? atom->molecule[bi.a] : 0;
-    mine.push_back({tag[bi.a], tag[bi.b], grain, mode, fn, ft, {bi.center.x(), bi.center.y(), bi.center.z()}});
+    mine.push_back({tag[bi.a], tag[bi.b], grain, bi.type, mode, fn, ft, bi.area,
+                    {bi.center.x(), bi.center.y(), bi.center.z()}});
   }
   if (bond->process_broken(mine) > 0) next_reneighbor = update->ntimestep + 1;
 }

@@ -58,7 +58,7 @@ class FixBCMNSCD : public Fix {
     double theta = 0.5;
     double alert = -1.0;          // < 0: 2% of the largest cell radius
     double mu = 0.4;              // cell-cell friction unless mu/pair says otherwise
-    double regularize = 0.05;     // compliance of bond points, relative to their Delassus diagonal
+    double regularize = 0.05;     // proximal term of bond points within the sweeps, relative to W
     int seed = 12345;
     bcm::NlgsOptions nlgs;
   } settings;

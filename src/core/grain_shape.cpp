@@ -36,10 +36,12 @@ Vec3 random_point_inside(const Polyhedron &p, Rng &rng)
 {
   Vec3 lo = p.vertices[0], hi = lo;
   for (const Vec3 &v : p.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  for (;;) {
+  // a convex body fills a fair share of its box: a million misses means no inside at all
+  for (int tries = 0; tries < 1000000; ++tries) {
     const Vec3 x(uniform(rng, lo.x(), hi.x()), uniform(rng, lo.y(), hi.y()), uniform(rng, lo.z(), hi.z()));
     if (contains(p, x)) return x;
   }
+  throw std::invalid_argument("no point found inside the grain: its shape has no volume");
 }
 
 }    // namespace bcm

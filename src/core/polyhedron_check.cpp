@@ -2,15 +2,23 @@
 
 #include "core/mass_properties.h"
 
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
+#include <cstdio>
 #include <utility>
 
 namespace bcm {
 
 namespace {
 std::string str(int i) { return std::to_string(i); }
+std::string fmt_g(double x)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", x);
+  return buf;
+}
 }    // namespace
 
 std::string check_polyhedron(const Polyhedron &p, double tol)
@@ -19,6 +27,15 @@ std::string check_polyhedron(const Polyhedron &p, double tol)
   const int nf = int(p.faces.size());
   if (nv < 4) return "it has " + str(nv) + " vertices (a polyhedron needs at least 4)";
   if (nf < 4) return "it has " + str(nf) + " faces (a polyhedron needs at least 4)";
+  // finiteness and scale first: the tests below square and cube lengths
+  double extent = 0.0;
+  for (int i = 0; i < nv; ++i) {
+    if (!p.vertices[i].allFinite()) return "vertex " + str(i + 1) + " has a coordinate that is not a finite number";
+    extent = std::max(extent, p.vertices[i].cwiseAbs().maxCoeff());
+  }
+  if (extent > MAX_COORDINATE)
+    return "its coordinates reach " + fmt_g(extent) + ", beyond the " + fmt_g(MAX_COORDINATE) +
+        " this check handles (use smaller length units)";
 
   for (int f = 0; f < nf; ++f) {
     const auto &face = p.faces[f];
@@ -53,7 +70,13 @@ std::string check_polyhedron(const Polyhedron &p, double tol)
   for (int i = 0; i < nv; ++i)
     for (int j = i + 1; j < nv; ++j) diam = std::max(diam, (p.vertices[i] - p.vertices[j]).norm());
   if (diam == 0.0) return "all its vertices coincide";
+  if (diam < MIN_SIZE)
+    return "its size " + fmt_g(diam) + " is below the " + fmt_g(MIN_SIZE) + " this check handles (use larger length units)";
   const double eps = tol * diam;
+  for (const auto &kv : edges)
+    if ((p.vertices[kv.first.first] - p.vertices[kv.first.second]).norm() <= eps)
+      return "edge " + str(kv.first.first + 1) + "-" + str(kv.first.second + 1) + " of face " + str(kv.second + 1) +
+          " has zero length (its two vertices coincide)";
 
   std::vector<Vec3> normal(nf), center(nf);
   for (int f = 0; f < nf; ++f) {

@@ -173,3 +173,4 @@ TEST(NlgsSolver, EveryOrderReachesTheSameImpulseAndRandomIsReproducible)
   EXPECT_NEAR((p[2] - p[0]).norm(), 0.0, 1e-7 * g * h);
   EXPECT_EQ(vrand[0], vrand[1]);    // the same seed and stream: the same sweeps, bit for bit
 }
+

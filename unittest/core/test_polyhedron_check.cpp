@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 using namespace bcm;
 
@@ -94,4 +95,39 @@ TEST(PolyhedronCheck, VertexOutOfRange)
   Polyhedron p = make_box(1, 1, 1);
   p.faces[1][0] = 8;
   EXPECT_TRUE(says(check_polyhedron(p), "refers to vertex 9"));
+}
+
+// a vertex inserted on an edge at the place of one of its ends: closed and oriented, but one
+// edge has zero length
+TEST(PolyhedronCheck, ZeroLengthEdge)
+{
+  Polyhedron p = make_box(1, 1, 1);
+  const int a = p.faces[0][0], b = p.faces[0][1];
+  p.vertices.push_back(p.vertices[a]);
+  const int dup = int(p.vertices.size()) - 1;
+  for (auto &f : p.faces)
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      const int u = f[k], v = f[(k + 1) % f.size()];
+      if ((u == a && v == b) || (u == b && v == a)) {
+        f.insert(f.begin() + long(k) + 1, dup);
+        break;
+      }
+    }
+  EXPECT_TRUE(says(check_polyhedron(p), "has zero length")) << check_polyhedron(p);
+}
+
+TEST(PolyhedronCheck, NonFiniteAndOutOfScaleCoordinates)
+{
+  for (const double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    Polyhedron p = make_box(1, 1, 1);
+    p.vertices[3].y() = bad;
+    EXPECT_TRUE(says(check_polyhedron(p), "vertex 4 has a coordinate that is not a finite number"));
+  }
+  Polyhedron big = make_box(1e120, 1e120, 1e120);
+  EXPECT_TRUE(says(check_polyhedron(big), "beyond")) << check_polyhedron(big);
+  Polyhedron tiny = make_box(1e-110, 1e-110, 1e-110);
+  EXPECT_TRUE(says(check_polyhedron(tiny), "is below")) << check_polyhedron(tiny);
+  // the largest and smallest sizes handled still pass
+  EXPECT_EQ(check_polyhedron(make_box(1e79, 1e79, 1e79)), "");
+  EXPECT_EQ(check_polyhedron(make_box(1e-79, 1e-79, 1e-79)), "");
 }

@@ -8,7 +8,9 @@ foreach(src ${BCM_LAMMPS_TESTS})
   target_include_directories(bcm_${name} PRIVATE ${BCM_LAMMPS_ROOT}/unittest ${BCM_SOURCE_DIR}
                              ${BCM_LAMMPS_ROOT}/src ${CMAKE_BINARY_DIR}/lammps/styles)
   target_link_libraries(bcm_${name} PRIVATE lammps bcm_core GTest::gmock)
-  target_compile_definitions(bcm_${name} PRIVATE BCM_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials")
+  target_compile_definitions(bcm_${name} PRIVATE BCM_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials"
+                             BCM_LMP_BINARY="$<TARGET_FILE:lmp>" BCM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(bcm_${name} lmp)
   set(_wd ${CMAKE_CURRENT_BINARY_DIR}/${name})
   file(MAKE_DIRECTORY ${_wd})
   add_test(NAME BCM:lammps:${name} COMMAND bcm_${name} WORKING_DIRECTORY ${_wd})

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mpi.h>
+#include <set>
 #include <sstream>
 
 using namespace LAMMPS_NS;
@@ -218,6 +219,60 @@ TEST_F(BondBCMTest, GrainBetweenPlatesBreaksAtAForceProportionalToCt)
   }
   EXPECT_NEAR(peak[1] / peak[0], 1.0, 0.05);
   EXPECT_EQ(lost[0], lost[1]);
+}
+
+// A dense pile of 8 glued grains settling under gravity (impacts, unconverged steps): every
+// bond lost is lost on a converged step and at its strength, F / (C S) >= 1 - 1e-6 in the log
+TEST_F(BondBCMTest, DensePileLosesBondsOnlyOnConvergedStepsAtTheirStrength)
+{
+  const std::string log = prefix + "pile_broken.txt", conv = prefix + "pile_steps.txt";
+  run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
+      "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
+      "region box block 0 0.0025 0 0.0025 0 0.005\n"
+      "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
+      "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
+      "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
+      "spacing 0.00125\n"
+      "bond_style bcm log " + log + "\nbond_coeff 1 1e6 1e6\ncompute cb all bcm/bonds\n"
+      "fix g all gravity 9.81 vector 0 0 -1\n"
+      "fix nscd all bcm/nscd mu 0.4 tol 1e-4 wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 "
+      "wall ylo fixed 0 wall yhi fixed 0.0025\n"
+      "timestep 2e-5\nvariable unconverged equal f_nscd[5]\n"
+      "fix steps all print 1 \"$(step) ${unconverged}\" file " + conv + " screen no\n"
+      "thermo 100\nrun 900 post no\nunfix steps");
+  const double lost = eq("c_cb[3]") + eq("c_cb[4]");
+  if (me == 0) {
+    // the steps that did not converge: where the count went up
+    std::set<long> unconverged;
+    std::ifstream in(conv);
+    std::string line;
+    double prev = 0.0;
+    int unconverged_steps = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      long step;
+      double count;
+      std::istringstream(line) >> step >> count;
+      if (count > prev) unconverged.insert(step), unconverged_steps++;
+      prev = count;
+    }
+    EXPECT_GT(unconverged_steps, 0) << "the pile is meant to have steps that do not converge";
+    std::ifstream b(log);
+    int breaks = 0;
+    while (std::getline(b, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream f(line);
+      long step;
+      double ta, tb, grain, mode, fn, ft, area, ratio;
+      f >> step >> ta >> tb >> grain >> mode >> fn >> ft >> area >> ratio;
+      breaks++;
+      EXPECT_EQ(unconverged.count(step), 0u) << "bond " << ta << "-" << tb << " lost on unconverged step " << step;
+      // the ratio from the logged forces and area, as the paper defines failure (C_t = C_s)
+      EXPECT_GE(std::max(-fn, ft) / (1e6 * area), 1.0 - 1e-6) << line;
+      EXPECT_NEAR(ratio, std::max(-fn, ft) / (1e6 * area), 1e-6) << line;
+    }
+    EXPECT_EQ(breaks, int(lost));
+  }
 }
 
 TEST_F(BondBCMTest, Errors)
