@@ -5,9 +5,9 @@
 
 // fix bcm/nscd: non-smooth contact dynamics of rigid polyhedral cells (doc/Howto_bcm.rst), the
 // Moreau-Jean theta-method with a nonlinear Gauss-Seidel solver over contact and bond points,
-// in place of LAMMPS's time integration. This file holds the keywords, the order of a step,
-// the detection of contacts and bond points, and the outputs; the walls, the contact history,
-// the coupling between ranks and the solver each have their own file.
+// in place of LAMMPS's time integration. fix_bcm_nscd.cpp holds the keywords, the order of a
+// step, bond failure and the outputs, fix_bcm_nscd_points.cpp the point set of a step; the
+// walls, the contact history, the coupling between ranks and the solver have their own files.
 
 #ifdef FIX_CLASS
 // clang-format off

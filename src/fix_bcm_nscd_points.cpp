@@ -1,0 +1,165 @@
+/* ----------------------------------------------------------------------
+   BCM package for LAMMPS: the 3D bonded-cell method.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+// fix bcm/nscd: the point set of a step, found at the predicted configuration: contact points
+// between cells and with the walls, the points of every intact bond, each with its law and its
+// warm start (doc/Howto_bcm.rst, "Contact detection" and "Bonds").
+
+#include "fix_bcm_nscd.h"
+
+#include "atom.h"
+#include "bcm_walls.h"
+#include "body_bcm_cell.h"
+#include "bond_bcm.h"
+#include "error.h"
+#include "fix_bcm_contact_history.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include "core/bond_face.h"
+#include "core/delassus.h"
+
+#include <algorithm>
+#include <cmath>
+
+using namespace LAMMPS_NS;
+using bcm::Mat3;
+using bcm::Vec3;
+
+namespace {
+constexpr double BOND_DRIFT_GAIN = 0.2;    // fraction of an opened bond face closed per step
+}    // namespace
+
+const bcm::ConvexBody &FixBCMNSCD::shape(int i)
+{
+  if (!shaped[i]) {
+    shapes[i] = bcm::convex_body(bcm::transformed(cells->body_shape(atom->body[i]), qm[i], xm[i]), xm[i]);
+    shaped[i] = 1;
+  }
+  return shapes[i];
+}
+
+void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int own, tagint other, double mu,
+                              const BondInfo *bi)
+{
+  const double h = update->dt;
+  const Mat3 frame = bcm::contact_frame(m.normal);
+  BondBCM::PointLaw law{bcm::SolverContact::COULOMB, 0.0, 0.0};
+  if (bi) law = bond->point_law(bi->type, bi->area, m.npoints, h);
+  for (int k = 0; k < m.npoints; k++) {
+    bcm::SolverContact c;
+    c.a = a;
+    c.b = b;
+    c.frame = frame;
+    // lever arms to the surface point of each body, not to the midpoint: with an
+    // interpenetration g < 0 a midpoint arm would let a turning cell sink further each step
+    const Vec3 half = 0.5 * m.points[k].gap * m.normal;
+    c.ra = a < int(xm.size()) ? Vec3(m.points[k].x - half - xm[a]) : Vec3::Zero();
+    c.rb = m.points[k].x + half - xm[b];
+    c.mu = mu;
+    c.shift = std::max(0.0, m.points[k].gap) / h;
+    if (bi) {
+      c.law = law.law;
+      c.cap_n = law.cap_n;
+      c.cap_t = law.cap_t;
+      c.bond = int(bi - bond_info.data());
+      // an opened face closes by a fraction of its gap per step; an overlap is not pushed apart
+      c.shift = BOND_DRIFT_GAIN * std::max(0.0, m.points[k].gap) / h;
+    }
+    c.W.setZero();
+    // warm start from the owner's history: same partner, point within a tenth of the cell size
+    const Vec3 body_point = qm[own].conjugate() * (xm[b] + c.rb - xm[own]);
+    const double r = atom->radius[own];
+    c.r = frame * (h * history->find(own, other, body_point, 0.01 * r * r));
+    contacts.push_back(c);
+    point_info.push_back({m.points[k].gap, own, other});
+  }
+}
+
+void FixBCMNSCD::detect()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  const double alert = settings.alert;
+  contacts.clear();
+  point_info.clear();
+  int npairs = 0;
+  bcm::ContactManifold m;
+  // cell-cell: each pair once, on the rank owning its lower-tag cell, which keeps its history
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(atom->mask[j] & groupbit) || atom->body[j] < 0 || tag[j] == tag[i]) continue;
+      if (j >= nlocal && tag[j] < tag[i]) continue;
+      const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
+      if (bonded(a, tag[b])) continue;    // an intact bond carries this face
+      if ((xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + alert) continue;
+      if (!bcm::collide(shape(a), shape(b), alert, m)) continue;
+      npairs++;
+      add_contacts(a, b, m, a, tag[b], mu_of(type[a], type[b]));
+    }
+  }
+  if (bond) detect_bonds();
+
+  // cell-wall
+  for (std::size_t k = 0; k < walls->size(); k++) {
+    Vec3 n;
+    double offset;
+    walls->plane(k, n, offset);
+    for (int i = 0; i < nlocal; i++) {
+      if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
+      if (n.dot(xm[i]) - offset > atom->radius[i] + alert) continue;
+      if (!bcm::plane_contact(n, offset, shape(i), alert, m)) continue;
+      npairs++;
+      add_contacts(nall + int(k), i, m, i, -tagint(k + 1), (*walls)[k].mu);
+    }
+  }
+  MPI_Allreduce(&npairs, &last_contacts, 1, MPI_INT, MPI_SUM, world);
+}
+
+// an intact bond joins owned cell i and the cell with ID t: t is among i's 1-2 special partners
+bool FixBCMNSCD::bonded(int i, tagint t) const
+{
+  if (!bond || !atom->nspecial) return false;
+  if (i >= atom->nlocal) return false;
+  const tagint *sp = atom->special[i];
+  for (int k = 0; k < atom->nspecial[i][0]; k++)
+    if (sp[k] == t) return true;
+  return false;
+}
+
+// every intact bond of this rank: points at the corners of the shared face
+void FixBCMNSCD::detect_bonds()
+{
+  const tagint *tag = atom->tag;
+  int **bondlist = neighbor->bondlist;
+  bond_info.clear();
+  bond_info.reserve(neighbor->nbondlist);    // add_contacts keeps pointers into it
+  for (int e = 0; e < neighbor->nbondlist; e++) {
+    const int type = bondlist[e][2];
+    if (type <= 0) continue;
+    const int i1 = bondlist[e][0], i2 = bondlist[e][1];
+    if (atom->body[i1] < 0 || atom->body[i2] < 0) continue;
+    const int a = tag[i1] < tag[i2] ? i1 : i2, b = tag[i1] < tag[i2] ? i2 : i1;
+    const std::vector<int> na = cells->face_neighbors(atom->body[a]), nb = cells->face_neighbors(atom->body[b]);
+    const int fa = int(std::find(na.begin(), na.end(), int(tag[b])) - na.begin());
+    const int fb = int(std::find(nb.begin(), nb.end(), int(tag[a])) - nb.begin());
+    if (fa == int(na.size()) || fb == int(nb.size()))
+      error->one(FLERR, "Bond {}-{}: the cells share no face (their shapes need face neighbour IDs, as "
+                 "create_grains writes them)", tag[a], tag[b]);
+    const bcm::BondFace face = bcm::bond_face(shape(a), fa, shape(b), fb);
+    bond_info.push_back({a, b, type, face.area, face.points.normal, face.center});
+    // history is kept by the cell that stores the bond (owned here)
+    const int own = i1 < atom->nlocal ? i1 : i2;
+    add_contacts(a, b, face.points, own, own == a ? tag[b] : tag[a], 0.0, &bond_info.back());
+  }
+}
+
+// the Delassus blocks, the order of the points, mass splitting, the warm start and the sweeps
