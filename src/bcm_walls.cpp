@@ -165,6 +165,8 @@ void BCMWalls::predict(double h, double theta, int first, std::vector<bcm::Solve
     Wall &w = walls[k];
     const int iw = first + int(k);
     w.pos_m = w.position + (1.0 - theta) * h * w.velocity;
+    w.v_start = w.velocity;
+    w.push = 0.0;
     const Vec3 axis = Vec3::Unit(w.dim);
     if (w.style == MOVING) {
       w.velocity = target(w);
@@ -176,7 +178,8 @@ void BCMWalls::predict(double h, double theta, int first, std::vector<bcm::Solve
       const double sigma = target(w);
       check_target(w, sigma);
       inv_mass[iw] = axis * axis.transpose() / w.mass;
-      w.velocity += h * (-w.side * sigma * area(w)) / w.mass;
+      w.push = -w.side * sigma * area(w);
+      w.velocity += h * w.push / w.mass;
     }
     bodies[iw].v = w.velocity * axis;
   }

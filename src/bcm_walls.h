@@ -32,6 +32,7 @@ class BCMWalls : protected Pointers {
     int ivar;
     double force;           // normal force from the cells in the last step (compressive > 0)
     double pos_m;           // position at the detection configuration
+    double v_start, push;   // this step: velocity before it, and the imposed force (stress walls)
   };
 
   BCMWalls(class LAMMPS *, const std::string &fix_style);

@@ -42,6 +42,7 @@ using bcm::Vec3;
 
 namespace {
 constexpr int NVECTOR_BASE = 8;            // outputs before the walls'
+constexpr int NENERGY = 5;                 // outputs after the walls': the energy account
 
 Quat quat_of(const double *q) { return Quat(q[0], q[1], q[2], q[3]); }
 Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
@@ -127,7 +128,7 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
   next_reneighbor = -1;
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = NVECTOR_BASE + BCMWalls::NOUTPUT * int(walls->size());
+  size_vector = NVECTOR_BASE + BCMWalls::NOUTPUT * int(walls->size()) + NENERGY;
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
@@ -222,6 +223,7 @@ void FixBCMNSCD::post_force(int)
 {
   const double t0 = platform::walltime();
   setup_bodies();
+  energy_begin();
   detect();
   const double t1 = platform::walltime();
 
@@ -237,6 +239,7 @@ void FixBCMNSCD::post_force(int)
 
   store_velocities();
   walls->collect_forces(contacts, atom->nlocal + atom->nghost, bodies, update->dt);
+  energy_end();
   // bonds are decided on converged steps only: an unconverged iterate's forces are not the
   // solution, and its failures would be arbitrary
   if (bond && res.converged) break_bonds();
@@ -436,7 +439,17 @@ double FixBCMNSCD::compute_vector(int n)
     case 5: return nsteps ? time_detect / nsteps : 0.0;
     case 6: return nsteps ? time_solve / nsteps : 0.0;
     case 7: return last_min_gap;
-    default: return walls->output(n - NVECTOR_BASE);
+    default: break;
+  }
+  const int nw = BCMWalls::NOUTPUT * int(walls->size());
+  if (n < NVECTOR_BASE + nw) return walls->output(n - NVECTOR_BASE);
+  switch (n - NVECTOR_BASE - nw) {
+    case 0: return energy.kinetic;
+    case 1: return energy.external;
+    case 2: return energy.walls;
+    case 3: return energy.dissipated;
+    case 4: return energy.residual;
+    default: return 0.0;
   }
 }
 
@@ -463,7 +476,7 @@ void FixBCMNSCD::unpack_reverse_comm(int n, int *list_, double *buf)
 // global state: the non-converged count and the walls
 void FixBCMNSCD::write_restart(FILE *fp)
 {
-  std::vector<double> buf = {double(nonconverged)};
+  std::vector<double> buf = {double(nonconverged), energy.external, energy.walls, energy.dissipated};
   walls->pack_restart(buf);
   if (comm->me == 0) {
     const int size = int(buf.size() * sizeof(double));
@@ -476,7 +489,8 @@ void FixBCMNSCD::restart(char *buf)
 {
   auto *d = reinterpret_cast<double *>(buf);
   nonconverged = bigint(d[0]);
-  walls->unpack_restart(d + 1);
+  energy.external = d[1], energy.walls = d[2], energy.dissipated = d[3];
+  walls->unpack_restart(d + 4);
 }
 
 double FixBCMNSCD::memory_usage()

@@ -92,6 +92,14 @@ class FixBCMNSCD : public Fix {
   };
   std::vector<BondInfo> bond_info;
 
+  // --- the energy account (cumulative but for kinetic and residual)
+  struct Energy {
+    double kinetic = 0.0, external = 0.0, walls = 0.0, dissipated = 0.0, residual = 0.0;
+  } energy;
+  std::vector<bcm::Vec3> v_start, w_start;    // every body's velocity at the start of the step
+  void energy_begin();
+  void energy_end();
+
   // --- statistics
   int last_sweeps, last_contacts, last_points;
   double last_residual, last_min_gap;

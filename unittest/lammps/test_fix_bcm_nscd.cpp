@@ -228,6 +228,44 @@ TEST_F(FixNSCDTest, PlasticImpactDoesNotBounce)
   EXPECT_LT(std::fabs(state().at(1).v[2]), 1e-6);
 }
 
+// The energy account (outputs after the walls: kinetic, work of external forces, of moving
+// walls, dissipated, balance residual): a cube dropped by 0.5 onto the floor dissipates exactly
+// the work of gravity, m g 0.5; in a poured pile the balance closes at every step and the
+// dissipation never decreases beyond the solver's tolerance
+TEST_F(FixNSCDTest, EnergyAccountClosesAndDissipationNeverDecreases)
+{
+  cubes({{0.0, 0.0, 1.0}}, "wall zlo fixed 0.0 alert 0.2 tol 1e-8", "fix g all gravity 1.0 vector 0 0 -1");
+  run("timestep 0.01");
+  const int E = 8 + 3;    // one wall
+  for (int k = 0; k < 200; ++k) {
+    const double before = vec(E + 3);
+    run("run 1 post no");
+    EXPECT_LT(std::fabs(vec(E + 4)), 1e-12) << "step " << k;
+    EXPECT_GE(vec(E + 3) - before, -1e-12) << "step " << k;
+  }
+  EXPECT_NEAR(vec(E + 1), 0.5, 1e-6);    // m g dz, theta = 0.5
+  EXPECT_NEAR(vec(E + 3), 0.5, 1e-6);    // all of it dissipated: the cube is at rest
+  EXPECT_LT(vec(E + 0), 1e-12);
+  EXPECT_EQ(vec(E + 2), 0.0);            // a fixed wall does no work
+
+  run("clear");
+  run(pile_input("", 0));
+  const int P = 8 + 3 * 5;
+  double worst_residual = 0.0, worst_drop = 0.0, work = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double before = vec(P + 3);
+    run("run 1 post no");
+    work = std::max(work, vec(P + 1));
+    worst_residual = std::max(worst_residual, std::fabs(vec(P + 4)));
+    worst_drop = std::max(worst_drop, before - vec(P + 3));
+  }
+  ASSERT_GT(work, 0.0);
+  EXPECT_LT(worst_residual, 1e-12 * work);
+  // the solver's tolerance (1e-3 here) of the work done in the run
+  EXPECT_LT(worst_drop, 1e-3 * work) << "dissipation fell by " << worst_drop << " of a work " << work;
+  EXPECT_GT(vec(P + 3), 0.0);
+}
+
 TEST_F(FixNSCDTest, PouredPileComesToRestAndALidReachesItsStress)
 {
   run(pile_input());

@@ -1,0 +1,82 @@
+/* ----------------------------------------------------------------------
+   BCM package for LAMMPS: the 3D bonded-cell method.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+// fix bcm/nscd: the energy account of a step (doc/Howto_bcm.rst, "Energy account"): kinetic
+// energy of the cells and stress walls, work of the external forces, of the moving walls and of
+// the point impulses, and the residual of their balance.
+
+#include "fix_bcm_nscd.h"
+
+#include "atom.h"
+#include "bcm_walls.h"
+#include "comm.h"
+#include "update.h"
+
+#include <cmath>
+
+using namespace LAMMPS_NS;
+using bcm::Vec3;
+
+namespace {
+Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
+}    // namespace
+
+// before the solve: every body's velocity at the start of the step (ghosts too); the angular
+// velocity is that of the inertia at the predicted configuration
+void FixBCMNSCD::energy_begin()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  v_start.assign(bodies.size(), Vec3::Zero());
+  w_start.assign(bodies.size(), Vec3::Zero());
+  for (int i = 0; i < nall; i++) {
+    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
+    v_start[i] = vec_of(atom->v[i]);
+    w_start[i] = inv_inertia0[i] * vec_of(atom->angmom[i]);
+  }
+  for (std::size_t k = 0; k < walls->size(); k++)
+    v_start[nall + k] = (*walls)[k].v_start * Vec3::Unit((*walls)[k].dim);
+}
+
+// after the solve: the terms of the step, summed over ranks
+void FixBCMNSCD::energy_end()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const double h = update->dt;
+  // ke0, ke1, work of external forces, of moving walls, of the point impulses
+  double e[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  for (int i = 0; i < nlocal; i++) {
+    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
+    const double m = atom->rmass[i];
+    const Vec3 &v0 = v_start[i], &w0 = w_start[i], &v1 = bodies[i].v, &w1 = bodies[i].w;
+    const bcm::Mat3 I = inv_inertia0[i].inverse();
+    e[0] += 0.5 * m * v0.squaredNorm() + 0.5 * w0.dot(I * w0);
+    e[1] += 0.5 * m * v1.squaredNorm() + 0.5 * w1.dot(I * w1);
+    e[2] += h * (vec_of(atom->f[i]).dot(0.5 * (v0 + v1)) + vec_of(atom->torque[i]).dot(0.5 * (w0 + w1)));
+  }
+  if (comm->me == 0)
+    for (std::size_t k = 0; k < walls->size(); k++) {
+      const auto &w = (*walls)[k];
+      if (w.style != BCMWalls::STRESS) continue;
+      e[0] += 0.5 * w.mass * w.v_start * w.v_start;
+      e[1] += 0.5 * w.mass * w.velocity * w.velocity;
+      e[2] += h * w.push * 0.5 * (w.v_start + w.velocity);
+    }
+  for (const auto &c : contacts) {
+    const bool wall = c.a >= nall;
+    const Vec3 va = 0.5 * (v_start[c.a] + bodies[c.a].v), wa = 0.5 * (w_start[c.a] + bodies[c.a].w);
+    const Vec3 vb = 0.5 * (v_start[c.b] + bodies[c.b].v), wb = 0.5 * (w_start[c.b] + bodies[c.b].w);
+    const Vec3 u = c.frame * ((vb + wb.cross(c.rb)) - (va + wa.cross(c.ra)));
+    e[4] += c.r.dot(u);
+    // a wall that moves by its prescribed velocity works on the cell it pushes
+    if (wall && (*walls)[c.a - nall].style != BCMWalls::STRESS) e[3] += va.dot(c.frame.transpose() * c.r);
+  }
+  double all[5];
+  MPI_Allreduce(e, all, 5, MPI_DOUBLE, MPI_SUM, world);
+  energy.kinetic = all[1];
+  energy.external += all[2];
+  energy.walls += all[3];
+  energy.dissipated -= all[4];
+  energy.residual = (all[1] - all[0]) - all[2] - all[3] - all[4];
+}
