@@ -23,6 +23,21 @@
 
 using namespace LAMMPS_NS;
 
+namespace {
+// every rank's values, concatenated in rank order, on every rank
+template <typename T> std::vector<T> gather_all(const std::vector<T> &mine, MPI_Datatype type, MPI_Comm comm)
+{
+  int nprocs, n = int(mine.size());
+  MPI_Comm_size(comm, &nprocs);
+  std::vector<int> counts(nprocs), displs(nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<T> all(displs.back() + counts.back());
+  MPI_Allgatherv(mine.data(), n, type, all.data(), counts.data(), displs.data(), type, comm);
+  return all;
+}
+}    // namespace
+
 BondBCM::BondBCM(LAMMPS *lmp) :
     Bond(lmp), ct(nullptr), cs(nullptr), law(nullptr), breakable(nullptr), nb0(-1), lost_tension(0),
     lost_shear(0), fp(nullptr)
@@ -167,14 +182,9 @@ bigint BondBCM::process_broken(const std::vector<Broken> &mine)
   for (const auto &b : mine)
     buf.insert(buf.end(), {double(b.a), double(b.b), double(b.grain), double(b.mode), b.fn, b.ft, b.area,
                            load_ratio(b.type, b.area, b.fn, b.ft), b.x[0], b.x[1], b.x[2]});
-  int n = int(buf.size());
-  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
-  const int total = displs.back() + counts.back();
+  const std::vector<double> all = gather_all(buf, MPI_DOUBLE, world);
+  const int total = int(all.size());
   if (total == 0) return 0;
-  std::vector<double> all(total);
-  MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
 
   const tagint *tag = atom->tag;
   for (int m = 0; m < total; m += NB) {
@@ -286,12 +296,7 @@ void BondBCM::check_faces(double alert) const
     for (int k = 0; k < atom->num_bond[i]; k++)
       if (atom->bond_type[i][k] > 0)
         mine.insert(mine.end(), {std::min(tag[i], atom->bond_atom[i][k]), std::max(tag[i], atom->bond_atom[i][k])});
-  int n = int(mine.size());
-  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
-  std::vector<tagint> all(displs.back() + counts.back());
-  MPI_Allgatherv(mine.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(), displs.data(), MPI_LMP_TAGINT, world);
+  const std::vector<tagint> all = gather_all(mine, MPI_LMP_TAGINT, world);
   std::vector<std::pair<tagint, tagint>> pairs;
   for (std::size_t k = 0; k + 1 < all.size(); k += 2) pairs.emplace_back(all[k], all[k + 1]);
   std::sort(pairs.begin(), pairs.end());
