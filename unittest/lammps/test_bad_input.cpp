@@ -41,8 +41,12 @@ Outcome run_lmp(const std::string &name, const std::string &input, int nprocs, i
   const std::string in = name + "_np" + std::to_string(nprocs) + ".in", out = in + ".out";
   spit(in, input);
   const char *path = std::getenv("PATH");
-  const std::string cmd = std::string("env -i PATH='") + (path ? path : "/usr/bin:/bin") +
-      "' HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+  // the sanitizers' settings of a sanitizer build go through
+  std::string keep;
+  for (const char *var : {"ASAN_OPTIONS", "UBSAN_OPTIONS"})
+    if (const char *v = std::getenv(var)) keep += std::string(var) + "='" + v + "' ";
+  const std::string cmd = std::string("env -i PATH='") + (path ? path : "/usr/bin:/bin") + "' " + keep +
+      "HOME=/tmp OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
       "timeout -k 5 " + std::to_string(timeout) + " " BCM_MPIEXEC " -np " + std::to_string(nprocs) +
       " --oversubscribe " BCM_LMP_BINARY " -in " + in + " -log none -echo screen > " + out + " 2>&1";
   Outcome o;
