@@ -20,8 +20,7 @@ using bcm::Mat3;
 using bcm::Vec3;
 
 BCMRankExchange::BCMRankExchange(LAMMPS *lmp_, Fix *fix_, const BCMWalls &walls_) :
-    lmp(lmp_), fix(fix_), walls(walls_), bodies(nullptr), inv_mass(nullptr), inv_inertia(nullptr), mode(VELOCITY),
-    jump2(0.0), njump(0.0)
+    lmp(lmp_), fix(fix_), walls(walls_), bodies(nullptr), inv_mass(nullptr), inv_inertia(nullptr), mode(VELOCITY)
 {
 }
 
@@ -34,9 +33,6 @@ void BCMRankExchange::attach(std::vector<bcm::SolverBody> *b, const std::vector<
   users.assign(nall, 0.0);
   vstart.assign(bodies->size(), Vec3::Zero());
   wstart.assign(bodies->size(), Vec3::Zero());
-  vlocal.assign(nall, Vec3::Zero());
-  wlocal.assign(nall, Vec3::Zero());
-  jump2 = njump = 0.0;
 }
 
 void BCMRankExchange::share_velocities()
@@ -81,34 +77,15 @@ void BCMRankExchange::begin_sweep(std::vector<bcm::SolverBody> &b)
 void BCMRankExchange::end_sweep(std::vector<bcm::SolverBody> &b)
 {
   const int nlocal = lmp->atom->nlocal, nall = nlocal + lmp->atom->nghost;
-  const double *radius = lmp->atom->radius;
   mode = IMPULSE;
   lmp->comm->reverse_comm(fix);
-  // the jump of an interface body: its velocity at a point of its surface, as this rank's
-  // copy had it and as glued
-  auto jump = [&](int i, const Vec3 &v, const Vec3 &w) {
-    jump2 += (v - b[i].v).squaredNorm() + radius[i] * radius[i] * (w - b[i].w).squaredNorm();
-    njump += 1.0;
-  };
-  jump2 = njump = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (mult[i] == 0.0) continue;    // in no contact anywhere
-    const Vec3 v = b[i].v, w = b[i].w;
     b[i].v = vstart[i] + (*inv_mass)[i] * b[i].dp;
     b[i].w = wstart[i] + (*inv_inertia)[i] * b[i].dl;
-    if (mult[i] > 1.0 && mult[i] - users[i] > 0.0) jump(i, v, w);    // this rank's copy took part
   }
-  for (int i = nlocal; i < nall; i++) vlocal[i] = b[i].v, wlocal[i] = b[i].w;
   share_velocities();
-  for (int i = nlocal; i < nall; i++)
-    if (mult[i] > 1.0 && users[i] > 0.0) jump(i, vlocal[i], wlocal[i]);
   walls.sum_impulses(nall, b, vstart, *inv_mass);
-}
-
-void BCMRankExchange::interface_jump(double &sum2, double &count) const
-{
-  sum2 = jump2;
-  count = njump;
 }
 
 void BCMRankExchange::sum(double *values, int n)

@@ -37,7 +37,6 @@ class BCMRankExchange : public bcm::RankExchange {
   void begin_sweep(std::vector<bcm::SolverBody> &bodies) override;
   void end_sweep(std::vector<bcm::SolverBody> &bodies) override;
   void sum(double *values, int n) override;
-  void interface_jump(double &sum2, double &count) const override;
 
   // the fix's communication callbacks (6 doubles per atom at most)
   static constexpr int COMM_SIZE = 6;
@@ -56,8 +55,6 @@ class BCMRankExchange : public bcm::RankExchange {
   std::vector<double> mult;            // per cell: ranks with contacts on it (0: none)
   std::vector<double> users;           // reverse-communication buffer of the multiplicities
   std::vector<bcm::Vec3> vstart, wstart;    // velocities at the start of the sweep
-  std::vector<bcm::Vec3> vlocal, wlocal;    // ghosts' velocities before they are glued
-  double jump2, njump;                      // the last sweep's interface velocity jumps
 };
 
 }    // namespace LAMMPS_NS

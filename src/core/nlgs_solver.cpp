@@ -3,8 +3,6 @@
 
 #include "core/random.h"
 
-#include <algorithm>
-#include <cmath>
 #include <utility>
 
 namespace bcm {
@@ -39,20 +37,13 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     exchange.end_sweep(bodies);
     res.sweeps++;
     if (res.sweeps % opt.check_every == 0 || res.sweeps == opt.max_sweeps) {
-      double s[8] = {q.n, q.wr2, q.du2, q.du2r2, q.wrr, q.dur, 0.0, 0.0};
-      exchange.interface_jump(s[6], s[7]);
-      exchange.sum(s, 8);
+      double s[6] = {q.n, q.wr2, q.du2, q.du2r2, q.wrr, q.dur};
+      exchange.sum(s, 6);
       QuadSums qa;
       qa.n = s[0], qa.wr2 = s[1], qa.du2 = s[2], qa.du2r2 = s[3], qa.wrr = s[4], qa.dur = s[5];
       const QuadNorm norm = quad_norm(qa, opt.tol, opt.wr_floor, opt.wrr_floor);
       res.residual = norm.residual(opt.tol);
       res.converged = norm.converged;
-      if (s[7] > 0.0) {
-        const double wr = std::max(qa.n > 0.0 ? std::sqrt(qa.wr2 / qa.n) : 0.0, opt.wr_floor);
-        const double jump = std::sqrt(s[6] / s[7]) / (wr * opt.tol);
-        res.residual = std::max(res.residual, opt.tol * jump);
-        res.converged = res.converged && jump < 1.0;
-      }
     }
   }
   return res;

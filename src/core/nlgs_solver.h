@@ -41,9 +41,6 @@ class RankExchange {
   virtual void begin_sweep(std::vector<SolverBody> &) {}
   virtual void end_sweep(std::vector<SolverBody> &) {}
   virtual void sum(double *, int) {}
-  // this rank's part of the last sweep's velocity jump at the interface bodies (the copies of
-  // one body on several ranks before they were glued): the sum of squared jumps, and their count
-  virtual void interface_jump(double &sum2, double &count) const { sum2 = count = 0.0; }
 };
 
 // apply the contacts' starting impulses r (the warm start) to the bodies
@@ -51,9 +48,7 @@ void apply_warm_start(const std::vector<SolverContact> &contacts, std::vector<So
                       RankExchange &exchange);
 
 // sweep `contacts` in `order` (the forward order; alternate sweeps reverse it) until converged
-// or max_sweeps; npoints_global is the number of points over all ranks (0: nothing to solve).
-// Converged: the Quad norm below tol, and the rms interface velocity jump below tol times the
-// rms of |W R| (LMGC90's NSCDD criterion)
+// or max_sweeps; npoints_global is the number of points over all ranks (0: nothing to solve)
 NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<int> &order,
                       std::vector<SolverBody> &bodies, const NlgsOptions &options, RankExchange &exchange,
                       long long npoints_global);

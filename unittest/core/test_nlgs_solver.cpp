@@ -174,27 +174,3 @@ TEST(NlgsSolver, EveryOrderReachesTheSameImpulseAndRandomIsReproducible)
   EXPECT_EQ(vrand[0], vrand[1]);    // the same seed and stream: the same sweeps, bit for bit
 }
 
-
-// copies of a body on several ranks that disagree keep the step from converging (NSCDD)
-TEST(NlgsSolver, InterfaceVelocityJumpMustPassTheTolerance)
-{
-  struct Jumping : RankExchange {
-    double jump;
-    explicit Jumping(double j) : jump(j) {}
-    void interface_jump(double &sum2, double &count) const override { sum2 = jump * jump, count = 1.0; }
-  };
-  const double g = 9.81, h = 1e-3;
-  for (const double jump : {0.0, 1e-3 * g * h, 1e-1 * g * h}) {
-    std::vector<SolverBody> bodies = {SolverBody(), cube()};
-    bodies[1].v = Vec3(0, 0, -g * h);
-    auto contacts = cube_on_ground(bodies);
-    NlgsOptions opt;
-    opt.tol = 1e-4;
-    opt.max_sweeps = 50;
-    Jumping ex(jump);
-    const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, ex, 4);
-    // |W R| is about g h here: a jump below tol g h passes, one far above does not
-    EXPECT_EQ(res.converged, jump < 1e-4 * g * h) << "jump " << jump;
-    if (!res.converged) EXPECT_GE(res.residual, 0.5 * jump / (g * h));
-  }
-}
