@@ -468,3 +468,22 @@ void BodyBCMCell::check_face_neighbors() const
     }
   }
 }
+
+void BodyBCMCell::shared_face(int i, int j, int &fi, int &fj) const
+{
+  // the face of cell `me` whose neighbour ID is `other`, read in place (this runs per bond per step)
+  auto face_toward = [this](int me, tagint other) {
+    const int *iv = avec->bonus[atom->body[me]].ivalue;
+    const int nf = iv[1];
+    int k = 2 + nf;
+    for (int f = 0; f < nf; f++) k += iv[2 + f];
+    for (int f = 0; f < nf; f++)
+      if (iv[k + f] == other) return f;
+    return -1;
+  };
+  fi = face_toward(i, atom->tag[j]);
+  fj = face_toward(j, atom->tag[i]);
+  if (fi < 0 || fj < 0)
+    error->one(FLERR, "Bond {}-{}: the cells share no face (their shapes need face neighbour IDs, as "
+               "create_grains writes them)", atom->tag[i], atom->tag[j]);
+}

@@ -50,6 +50,9 @@ class BodyBCMCell : public Body {
   bcm::Polyhedron lab_shape(int ibonus) const;     // lab frame, at the atom's position
   double volume(int ibonus) const;
   std::vector<int> face_neighbors(int ibonus) const;    // per face: atom ID across it, 0 if none
+  // the faces of cells i and j (local indices, bonded) that name each other by their neighbour
+  // IDs; Error::one if there are none
+  void shared_face(int i, int j, int &fi, int &fj) const;
   // the owned cells' face neighbour IDs name atoms, never the cell itself, and every neighbour
   // within reach names the cell back (Error::one otherwise)
   void check_face_neighbors() const;

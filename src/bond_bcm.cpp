@@ -312,12 +312,8 @@ void BondBCM::check_faces(double alert) const
       const int j = atom->map(tb);
       if (j < 0) error->one(FLERR, "Bond {}-{}: atom {} is missing", ta, tb, tb);
       if (atom->body[i] < 0 || atom->body[j] < 0) error->one(FLERR, "Bond {}-{}: both atoms must be cells", ta, tb);
-      const std::vector<int> na = cells->face_neighbors(atom->body[i]), nb = cells->face_neighbors(atom->body[j]);
-      const int fa = int(std::find(na.begin(), na.end(), int(tb)) - na.begin());
-      const int fb = int(std::find(nb.begin(), nb.end(), int(ta)) - nb.begin());
-      if (fa == int(na.size()) || fb == int(nb.size()))
-        error->one(FLERR, "Bond {}-{}: the cells share no face (their shapes need face neighbour IDs, as "
-                   "create_grains writes them)", ta, tb);
+      int fa, fb;
+      cells->shared_face(i, j, fa, fb);
       const double *xa = atom->x[i], *xb = atom->x[j];
       const bcm::ConvexBody A = bcm::convex_body(cells->lab_shape(atom->body[i]), bcm::Vec3(xa[0], xa[1], xa[2]));
       const bcm::ConvexBody B = bcm::convex_body(cells->lab_shape(atom->body[j]), bcm::Vec3(xb[0], xb[1], xb[2]));

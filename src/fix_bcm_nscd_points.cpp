@@ -148,12 +148,8 @@ void FixBCMNSCD::detect_bonds()
     const int i1 = bondlist[e][0], i2 = bondlist[e][1];
     if (atom->body[i1] < 0 || atom->body[i2] < 0) continue;
     const int a = tag[i1] < tag[i2] ? i1 : i2, b = tag[i1] < tag[i2] ? i2 : i1;
-    const std::vector<int> na = cells->face_neighbors(atom->body[a]), nb = cells->face_neighbors(atom->body[b]);
-    const int fa = int(std::find(na.begin(), na.end(), int(tag[b])) - na.begin());
-    const int fb = int(std::find(nb.begin(), nb.end(), int(tag[a])) - nb.begin());
-    if (fa == int(na.size()) || fb == int(nb.size()))
-      error->one(FLERR, "Bond {}-{}: the cells share no face (their shapes need face neighbour IDs, as "
-                 "create_grains writes them)", tag[a], tag[b]);
+    int fa, fb;
+    cells->shared_face(a, b, fa, fb);
     const bcm::BondFace face = bcm::bond_face(shape(a), fa, shape(b), fb);
     bond_info.push_back({a, b, type, face.area, face.points.normal, face.center});
     // history is kept by the cell that stores the bond (owned here)
