@@ -9,6 +9,8 @@
 
 #include "atom.h"
 #include "bcm_walls.h"
+
+#include "core/body_blocks.h"
 #include "comm.h"
 #include "fix.h"
 #include "lammps.h"
@@ -33,6 +35,14 @@ void BCMRankExchange::attach(std::vector<bcm::SolverBody> *b, const std::vector<
   users.assign(nall, 0.0);
   vstart.assign(bodies->size(), Vec3::Zero());
   wstart.assign(bodies->size(), Vec3::Zero());
+  dv.assign(nall, Vec3::Zero());
+  dw.assign(nall, Vec3::Zero());
+  in_block.assign(nall, 0);
+}
+
+void BCMRankExchange::set_blocks(const bcm::BodyBlocks &blocks)
+{
+  for (std::size_t i = 0; i < in_block.size(); i++) in_block[i] = blocks.block_of(int(i)) >= 0;
 }
 
 void BCMRankExchange::share_velocities()
@@ -72,17 +82,29 @@ void BCMRankExchange::begin_sweep(std::vector<bcm::SolverBody> &b)
   }
 }
 
-// Jacobi between ranks: impulses applied to ghost copies go back to the owners, owners add
-// them all with the true inverse mass, ghosts get the result
+// Jacobi between ranks: the impulses applied to the ghost copies of a rigid cell go back to the
+// owner, which adds them all with the true inverse mass; a cell of a block sends its velocity
+// change instead, and the owner takes the mean over the copies (a copy has 1/k of the mass and
+// of the block's stiffness: the mean is the response of the whole block to all ranks'
+// impulses). Ghosts get the result.
 void BCMRankExchange::end_sweep(std::vector<bcm::SolverBody> &b)
 {
   const int nlocal = lmp->atom->nlocal, nall = nlocal + lmp->atom->nghost;
-  mode = IMPULSE;
+  for (int i = 0; i < nall; i++) {
+    if (in_block[i]) dv[i] = b[i].v - vstart[i], dw[i] = b[i].w - wstart[i];
+    else dv[i] = b[i].dp, dw[i] = b[i].dl;
+  }
+  mode = CHANGE;
   lmp->comm->reverse_comm(fix);
   for (int i = 0; i < nlocal; i++) {
     if (mult[i] == 0.0) continue;    // in no contact anywhere
-    b[i].v = vstart[i] + (*inv_mass)[i] * b[i].dp;
-    b[i].w = wstart[i] + (*inv_inertia)[i] * b[i].dl;
+    if (in_block[i]) {
+      b[i].v = vstart[i] + dv[i] / mult[i];
+      b[i].w = wstart[i] + dw[i] / mult[i];
+    } else {
+      b[i].v = vstart[i] + (*inv_mass)[i] * dv[i];
+      b[i].w = wstart[i] + (*inv_inertia)[i] * dw[i];
+    }
   }
   share_velocities();
   walls.sum_impulses(nall, b, vstart, *inv_mass);
@@ -130,8 +152,8 @@ int BCMRankExchange::pack_reverse(int n, int first, double *buf) const
       buf[m++] = users[i];
       continue;
     }
-    for (int d = 0; d < 3; d++) buf[m++] = (*bodies)[i].dp[d];
-    for (int d = 0; d < 3; d++) buf[m++] = (*bodies)[i].dl[d];
+    for (int d = 0; d < 3; d++) buf[m++] = dv[i][d];
+    for (int d = 0; d < 3; d++) buf[m++] = dw[i][d];
   }
   return m;
 }
@@ -145,7 +167,7 @@ void BCMRankExchange::unpack_reverse(int n, int *list, double *buf)
       users[j] += buf[m++];
       continue;
     }
-    for (int d = 0; d < 3; d++) (*bodies)[j].dp[d] += buf[m++];
-    for (int d = 0; d < 3; d++) (*bodies)[j].dl[d] += buf[m++];
+    for (int d = 0; d < 3; d++) dv[j][d] += buf[m++];
+    for (int d = 0; d < 3; d++) dw[j][d] += buf[m++];
   }
 }

@@ -5,9 +5,11 @@
 
 // How the Gauss-Seidel sweeps of fix bcm/nscd on several MPI ranks are coupled
 // (doc/Howto_bcm.rst, "Parallel scheme"): a cell touched by contacts of k ranks has its
-// inverse mass and inertia times k within a sweep (mass splitting); after each sweep the
-// impulses on ghost cells go back to their owners, which add them with the true mass, and the
-// owners' velocities go out to the ghosts; stress walls add the impulses of every rank.
+// inverse mass and inertia times k within a sweep (mass splitting), and so has a block of cells
+// its stiffness divided by k; after each sweep the impulses on ghost copies of a rigid cell go
+// back to its owner, which adds them with the true mass (a block's cells send their velocity
+// changes, and the owner takes their mean over the k copies), and the owners' velocities go out
+// to the ghosts; stress walls add the impulses of every rank.
 
 #ifndef LMP_BCM_RANK_EXCHANGE_H
 #define LMP_BCM_RANK_EXCHANGE_H
@@ -16,6 +18,7 @@
 
 #include "core/nlgs_solver.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -37,6 +40,10 @@ class BCMRankExchange : public bcm::RankExchange {
   void begin_sweep(std::vector<bcm::SolverBody> &bodies) override;
   void end_sweep(std::vector<bcm::SolverBody> &bodies) override;
   void sum(double *values, int n) override;
+  // which cells are in a block (after BodyBlocks::build): they exchange velocity changes
+  void set_blocks(const bcm::BodyBlocks &blocks);
+  // the number of ranks whose points touch cell i (after split_masses)
+  double multiplicity(int i) const { return std::max(1.0, mult[i]); }
 
   // the fix's communication callbacks (6 doubles per atom at most)
   static constexpr int COMM_SIZE = 6;
@@ -51,10 +58,12 @@ class BCMRankExchange : public bcm::RankExchange {
   const class BCMWalls &walls;
   std::vector<bcm::SolverBody> *bodies;
   const std::vector<bcm::Mat3> *inv_mass, *inv_inertia;
-  enum { VELOCITY, IMPULSE, MULTIPLICITY } mode;
+  enum { VELOCITY, CHANGE, MULTIPLICITY } mode;
   std::vector<double> mult;            // per cell: ranks with contacts on it (0: none)
   std::vector<double> users;           // reverse-communication buffer of the multiplicities
   std::vector<bcm::Vec3> vstart, wstart;    // velocities at the start of the sweep
+  std::vector<bcm::Vec3> dv, dw;    // per cell: the impulses (rigid) or velocity changes (block) of the sweep
+  std::vector<char> in_block;
 };
 
 }    // namespace LAMMPS_NS

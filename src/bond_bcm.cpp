@@ -39,8 +39,8 @@ template <typename T> std::vector<T> gather_all(const std::vector<T> &mine, MPI_
 }    // namespace
 
 BondBCM::BondBCM(LAMMPS *lmp) :
-    Bond(lmp), ct(nullptr), cs(nullptr), law(nullptr), breakable(nullptr), nb0(-1), lost_tension(0),
-    lost_shear(0), fp(nullptr)
+    Bond(lmp), ct(nullptr), cs(nullptr), kn(nullptr), kt(nullptr), law(nullptr), breakable(nullptr), nb0(-1), lost_tension(0),
+    lost_shear(0), length(0.0), fp(nullptr)
 {
   born_matrix_enable = 0;
   writedata = 1;
@@ -52,6 +52,8 @@ BondBCM::~BondBCM()
     memory->destroy(setflag);
     memory->destroy(ct);
     memory->destroy(cs);
+    memory->destroy(kn);
+    memory->destroy(kt);
     memory->destroy(law);
     memory->destroy(breakable);
   }
@@ -64,6 +66,8 @@ void BondBCM::allocate()
   const int n = atom->nbondtypes + 1;
   memory->create(ct, n, "bond:ct");
   memory->create(cs, n, "bond:cs");
+  memory->create(kn, n, "bond:kn");
+  memory->create(kt, n, "bond:kt");
 
   memory->create(law, n, "bond:law");
   memory->create(breakable, n, "bond:breakable");
@@ -90,7 +94,7 @@ void BondBCM::settings(int narg, char **arg)
   }
 }
 
-// bond_coeff T C_t C_s [law tresca|mohr] [unbreakable]
+// bond_coeff T C_t C_s [law elastic|tresca|mohr] [stiffness k_n k_t] [unbreakable]
 void BondBCM::coeff(int narg, char **arg)
 {
   if (narg < 3) error->all(FLERR, "Incorrect args for bond_style bcm coefficients: expected T C_t C_s [keywords]");
@@ -101,14 +105,23 @@ void BondBCM::coeff(int narg, char **arg)
   const double cs_one = utils::numeric(FLERR, arg[2], false, lmp);
   if (!(ct_one > 0.0) || !(cs_one > 0.0) || !std::isfinite(ct_one) || !std::isfinite(cs_one))
     error->all(FLERR, "Bond_style bcm strengths must be positive, got C_t = {}, C_s = {}", ct_one, cs_one);
-  int law_one = TRESCA, breakable_one = 1;
+  int law_one = ELASTIC, breakable_one = 1;
+  double kn_one = 0.0, kt_one = 0.0;
   for (int iarg = 3; iarg < narg; iarg++) {
     if (strcmp(arg[iarg], "law") == 0) {
       if (iarg + 1 >= narg) utils::missing_cmd_args(FLERR, "bond_coeff law", error);
       const std::string l = arg[++iarg];
-      if (l == "tresca") law_one = TRESCA;
+      if (l == "elastic") law_one = ELASTIC;
+      else if (l == "tresca") law_one = TRESCA;
       else if (l == "mohr") law_one = MOHR;
-      else error->all(FLERR, "Bond_style bcm law must be tresca or mohr, got {}", l);
+      else error->all(FLERR, "Bond_style bcm law must be elastic, tresca or mohr, got {}", l);
+    } else if (strcmp(arg[iarg], "stiffness") == 0) {
+      if (iarg + 2 >= narg) utils::missing_cmd_args(FLERR, "bond_coeff stiffness", error);
+      kn_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      kt_one = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      iarg += 2;
+      if (!(kn_one > 0.0) || !(kt_one > 0.0) || !std::isfinite(kn_one) || !std::isfinite(kt_one))
+        error->all(FLERR, "Bond_style bcm stiffness must be positive, got k_n = {}, k_t = {}", kn_one, kt_one);
     } else if (strcmp(arg[iarg], "unbreakable") == 0) {
       breakable_one = 0;
     } else error->all(FLERR, "Unknown bond_style bcm coefficient keyword {}", arg[iarg]);
@@ -116,6 +129,8 @@ void BondBCM::coeff(int narg, char **arg)
   for (int i = ilo; i <= ihi; i++) {
     ct[i] = ct_one;
     cs[i] = cs_one;
+    kn[i] = kn_one;
+    kt[i] = kt_one;
     law[i] = law_one;
     breakable[i] = breakable_one;
     setflag[i] = 1;
@@ -136,6 +151,22 @@ void BondBCM::init_style()
   MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
   const double need = 2.0 * rmax_all + neighbor->skin;
   if (comm->cutghostuser < need) comm->cutghostuser = need;
+  // the mean cell diameter sets the default stiffness (the cell's bounding radius as its size)
+  double sum[2] = {0.0, 0.0}, sum_all[2];
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->body[i] >= 0) sum[0] += 2.0 * atom->radius[i], sum[1] += 1.0;
+  MPI_Allreduce(sum, sum_all, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (sum_all[1] > 0.0) length = sum_all[0] / sum_all[1];
+}
+
+double BondBCM::normal_stiffness(int type) const
+{
+  return kn[type] > 0.0 ? kn[type] : DEFAULT_STIFFNESS * ct[type] / length;
+}
+
+double BondBCM::tangential_stiffness(int type) const
+{
+  return kt[type] > 0.0 ? kt[type] : DEFAULT_STIFFNESS * cs[type] / length;
 }
 
 // forces come from fix bcm/nscd
@@ -153,10 +184,14 @@ double BondBCM::single(int, double, int, int, double &fforce)
 BondBCM::PointLaw BondBCM::point_law(int type, double area, int npoints, double h) const
 {
   PointLaw p;
-  p.law = !breakable[type] ? bcm::SolverContact::GLUED
-      : law[type] == TRESCA ? bcm::SolverContact::TRESCA : bcm::SolverContact::MOHR;
+  if (law[type] == ELASTIC) p.law = bcm::SolverContact::ELASTIC;
+  else if (!breakable[type]) p.law = bcm::SolverContact::GLUED;
+  else p.law = law[type] == TRESCA ? bcm::SolverContact::TRESCA : bcm::SolverContact::MOHR;
   p.cap_n = ct[type] * area / npoints * h;
   p.cap_t = cs[type] * area / npoints * h;
+  const double s = area / npoints;
+  const double ct_point = 1.0 / (tangential_stiffness(type) * s * h * h);
+  p.compliance = bcm::Vec3(ct_point, ct_point, 1.0 / (normal_stiffness(type) * s * h * h));
   return p;
 }
 
@@ -243,6 +278,8 @@ void BondBCM::write_restart(FILE *fpr)
   const int n = atom->nbondtypes;
   fwrite(&ct[1], sizeof(double), n, fpr);
   fwrite(&cs[1], sizeof(double), n, fpr);
+  fwrite(&kn[1], sizeof(double), n, fpr);
+  fwrite(&kt[1], sizeof(double), n, fpr);
   fwrite(&law[1], sizeof(int), n, fpr);
   fwrite(&breakable[1], sizeof(int), n, fpr);
   bigint counts[3] = {nb0, lost_tension, lost_shear};
@@ -257,12 +294,16 @@ void BondBCM::read_restart(FILE *fpr)
   if (comm->me == 0) {
     utils::sfread(FLERR, &ct[1], sizeof(double), n, fpr, nullptr, error);
     utils::sfread(FLERR, &cs[1], sizeof(double), n, fpr, nullptr, error);
+    utils::sfread(FLERR, &kn[1], sizeof(double), n, fpr, nullptr, error);
+    utils::sfread(FLERR, &kt[1], sizeof(double), n, fpr, nullptr, error);
     utils::sfread(FLERR, &law[1], sizeof(int), n, fpr, nullptr, error);
     utils::sfread(FLERR, &breakable[1], sizeof(int), n, fpr, nullptr, error);
     utils::sfread(FLERR, counts, sizeof(bigint), 3, fpr, nullptr, error);
   }
   MPI_Bcast(&ct[1], n, MPI_DOUBLE, 0, world);
   MPI_Bcast(&cs[1], n, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&kn[1], n, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&kt[1], n, MPI_DOUBLE, 0, world);
   MPI_Bcast(&law[1], n, MPI_INT, 0, world);
   MPI_Bcast(&breakable[1], n, MPI_INT, 0, world);
   MPI_Bcast(counts, 3, MPI_LMP_BIGINT, 0, world);
@@ -272,9 +313,12 @@ void BondBCM::read_restart(FILE *fpr)
 
 void BondBCM::write_data(FILE *fpd)
 {
-  for (int i = 1; i <= atom->nbondtypes; i++)
-    utils::print(fpd, "{} {:.10g} {:.10g} law {}{}\n", i, ct[i], cs[i], law[i] == TRESCA ? "tresca" : "mohr",
+  for (int i = 1; i <= atom->nbondtypes; i++) {
+    const std::string stiffness = kn[i] > 0.0 ? fmt::format(" stiffness {:.10g} {:.10g}", kn[i], kt[i]) : "";
+    utils::print(fpd, "{} {:.10g} {:.10g} law {}{}{}\n", i, ct[i], cs[i],
+                 law[i] == ELASTIC ? "elastic" : (law[i] == TRESCA ? "tresca" : "mohr"), stiffness,
                  breakable[i] ? "" : " unbreakable");
+  }
 }
 
 void *BondBCM::extract(const char *str, int &dim)

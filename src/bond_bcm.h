@@ -41,19 +41,26 @@ class BondBCM : public Bond {
   void write_data(FILE *) override;
   void *extract(const char *, int &) override;
 
-  enum Law { TRESCA, MOHR };
+  enum Law { ELASTIC, TRESCA, MOHR };
+  // default stiffness per unit area: a face opens (slides) by 1e-3 of the mean cell diameter at
+  // its tensile (shear) strength
+  static constexpr double DEFAULT_STIFFNESS = 1.0e3;
   enum Mode { INTACT = 0, TENSION = 1, SHEAR = 2 };
 
   // the law of each of the npoints points of a face of type `type` and area `area`, with the
   // impulse caps of a step h
   struct PointLaw {
     bcm::SolverContact::Law law;
-    double cap_n, cap_t;    // impulse caps of the step
+    double cap_n, cap_t;      // impulse caps of the step (rigid laws)
+    bcm::Vec3 compliance;     // (t, s, n), of the elastic law: 1 / (k s h^2), s = area / npoints
   };
   PointLaw point_law(int type, double area, int npoints, double h) const;
   // the failure mode of a face from its force: normal fn (> 0 compression), tangential ft;
   // `capped`: a point hit its cap (mohr: slipped or opened)
   int failure(int type, double area, double fn, double ft, bool capped) const;
+  // normal and tangential stiffness per unit area of type `type`
+  double normal_stiffness(int type) const;
+  double tangential_stiffness(int type) const;
   // the larger of -F_n / (C_t S) and F_t / (C_s S): 1 at failure
   double load_ratio(int type, double area, double fn, double ft) const;
 
@@ -77,7 +84,9 @@ class BondBCM : public Bond {
 
  private:
   double *ct, *cs;    // per type
+  double *kn, *kt;    // per type; 0: the default
   int *law, *breakable;
+  double length;      // the mean cell diameter, for the default stiffness
   bigint nb0, lost_tension, lost_shear;    // bonds at the first run, lost in tension, in shear
   std::string logfile;
   FILE *fp;

@@ -11,6 +11,7 @@
 
 #include "atom.h"
 #include "atom_vec_body.h"
+#include "bcm_grain_bonds.h"
 #include "bcm_rank_exchange.h"
 #include "bcm_walls.h"
 #include "body_bcm_cell.h"
@@ -42,7 +43,7 @@ using bcm::Vec3;
 
 namespace {
 constexpr int NVECTOR_BASE = 8;            // outputs before the walls'
-constexpr int NENERGY = 5;                 // outputs after the walls': the energy account
+constexpr int NENERGY = 7;                 // outputs after the walls': the energy account
 
 Quat quat_of(const double *q) { return Quat(q[0], q[1], q[2], q[3]); }
 Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
@@ -123,6 +124,7 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
       for (int j = jlo; j <= jhi; j++) mu_type[i][j] = mu_type[j][i] = m;
 
   exchange = std::make_unique<BCMRankExchange>(lmp, this, *walls);
+  grain_bonds = std::make_unique<BCMGrainBonds>(lmp, this);
   time_integrate = 1;
   force_reneighbor = 1;
   next_reneighbor = -1;
@@ -196,9 +198,11 @@ void FixBCMNSCD::init()
   cutoff = 2.0 * rmax_all + settings.alert;
   auto *req = neighbor->add_request(this, NeighConst::REQ_NEWTON_OFF);
   req->set_cutoff(cutoff);
-  // ghosts must reach every neighbour's cell
-  const double need = cutoff + neighbor->skin;
+  // ghosts must reach every neighbour's cell, and every cell of a grain one of them belongs to
+  // (each rank holds whole blocks)
+  const double need = cutoff + neighbor->skin + (bond ? grain_bonds->largest_grain() : 0.0);
   if (comm->cutghostuser < need) comm->cutghostuser = need;
+  comm_forward = std::max(BCMRankExchange::COMM_SIZE, bond ? grain_bonds->comm_size() : 0);
 }
 
 void FixBCMNSCD::init_list(int, NeighList *ptr)
@@ -311,26 +315,25 @@ bcm::NlgsResult FixBCMNSCD::solve()
   const int nall = atom->nlocal + atom->nghost;
   const tagint *tag = atom->tag;
   exchange->split_masses(contacts);
+  // a block's copy on each of k ranks has 1/k of its stiffness as of its mass
+  for (auto &c : contacts)
+    if (c.law == bcm::SolverContact::ELASTIC) c.compliance *= exchange->multiplicity(c.b);
 
   // the order of points is that of their (tag, tag) pairs, not of local indices: the same
   // physics whatever the atom order (sorting, restarts)
+  blocks.build(contacts, bodies);
+  exchange->set_blocks(blocks);
+  bcm::prepare_points(contacts, bodies, &blocks, settings.regularize);
   std::vector<std::pair<tagint, tagint>> keys(contacts.size());
   for (std::size_t k = 0; k < contacts.size(); k++) {
-    auto &c = contacts[k];
-    const bcm::SolverBody &a = bodies[c.a], &b = bodies[c.b];
-    c.W = bcm::delassus(c.frame, bcm::body_response(a.inv_mass, a.inv_inertia, c.ra),
-                        bcm::body_response(b.inv_mass, b.inv_inertia, c.rb));
-    // a bond point is slightly compliant within the sweeps (a proximal term: the converged
-    // solution is that of rigid bonds): glued faces are hyperstatic
-    if (c.law != bcm::SolverContact::COULOMB) c.W += settings.regularize * (c.W.trace() / 3.0) * Mat3::Identity();
-    c.Winv = c.W.inverse();
+    const auto &c = contacts[k];
     keys[k] = {c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1), tag[c.b]};
   }
   std::vector<int> order(contacts.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return keys[x] < keys[y]; });
 
-  bcm::apply_warm_start(contacts, bodies, *exchange);
+  bcm::apply_warm_start(contacts, bodies, *exchange, &blocks);
 
   double gmin = 0.0;    // deepest interpenetration at the detection configuration
   for (const auto &p : point_info) gmin = std::min(gmin, p.gap);
@@ -342,7 +345,7 @@ bcm::NlgsResult FixBCMNSCD::solve()
   bcm::NlgsOptions opt = settings.nlgs;
   opt.seed = std::uint64_t(settings.seed) * 1000003ULL + std::uint64_t(comm->me);
   opt.stream_index = update->ntimestep;
-  return bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all);
+  return bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all, &blocks);
 }
 
 // the new velocities; L = I_m w
@@ -364,12 +367,21 @@ void FixBCMNSCD::break_bonds()
   const double h = update->dt;
   const tagint *tag = atom->tag;
   std::vector<Vec3> force(bond_info.size(), Vec3::Zero());
+  std::vector<double> stored(bond_info.size(), 0.0);
   std::vector<char> capped(bond_info.size(), 0);
-  for (const auto &c : contacts)
-    if (c.bond >= 0) force[c.bond] += c.frame.transpose() * c.r / h, capped[c.bond] |= c.capped;
+  for (const auto &c : contacts) {
+    if (c.bond < 0) continue;
+    // an elastic point's copy on k ranks carries 1/k of the force
+    const double k = c.law == bcm::SolverContact::ELASTIC ? exchange->multiplicity(c.b) : 1.0;
+    force[c.bond] += k * c.frame.transpose() * c.r / h;
+    capped[c.bond] |= c.capped;
+    if (c.law == bcm::SolverContact::ELASTIC) stored[c.bond] += 0.5 * k * c.r.dot(c.compliance.cwiseProduct(c.r));
+  }
   std::vector<BondBCM::Broken> mine;
+  double released = 0.0, released_all;
   for (std::size_t k = 0; k < bond_info.size(); k++) {
     const BondInfo &bi = bond_info[k];
+    if (!bi.decided) continue;
     const double fn = force[k].dot(bi.n);    // > 0 compression
     const double ft = (force[k] - fn * bi.n).norm();
     const int mode = bond->failure(bi.type, bi.area, fn, ft, capped[k]);
@@ -377,8 +389,15 @@ void FixBCMNSCD::break_bonds()
     const tagint grain = atom->molecule ? atom->molecule[bi.a] : 0;
     mine.push_back({tag[bi.a], tag[bi.b], grain, bi.type, mode, fn, ft, bi.area,
                     {bi.center.x(), bi.center.y(), bi.center.z()}});
+    released += stored[k];
   }
-  if (bond->process_broken(mine) > 0) next_reneighbor = update->ntimestep + 1;
+  if (bond->process_broken(mine) > 0) {
+    next_reneighbor = update->ntimestep + 1;
+    MPI_Allreduce(&released, &released_all, 1, MPI_DOUBLE, MPI_SUM, world);
+    // what the broken bonds stored leaves the account as released, not as dissipated
+    energy.released += released_all;
+    energy.elastic -= released_all;
+  }
 }
 
 // the force of every point, kept by the cell owning the contact
@@ -388,7 +407,8 @@ void FixBCMNSCD::store_history()
   history->clear();
   for (std::size_t k = 0; k < contacts.size(); k++) {
     const auto &c = contacts[k];
-    if (c.r.squaredNorm() == 0.0) continue;
+    // an elastic bond point needs no history: its spring's state is the faces' opening
+    if (c.r.squaredNorm() == 0.0 || c.law == bcm::SolverContact::ELASTIC) continue;
     const int own = point_info[k].owner;
     const Vec3 bp = qm[own].conjugate() * (xm[c.b] + c.rb - xm[own]);
     history->add(own, point_info[k].partner, bp, c.frame.transpose() * c.r / h);
@@ -449,17 +469,21 @@ double FixBCMNSCD::compute_vector(int n)
     case 2: return energy.walls;
     case 3: return energy.dissipated;
     case 4: return energy.residual;
+    case 5: return energy.elastic;
+    case 6: return energy.released;
     default: return 0.0;
   }
 }
 
 int FixBCMNSCD::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
+  if (grain_bonds->sharing()) return grain_bonds->pack_forward(n, list_, buf);
   return exchange->pack_forward(n, list_, buf);
 }
 
 void FixBCMNSCD::unpack_forward_comm(int n, int first, double *buf)
 {
+  if (grain_bonds->sharing()) return grain_bonds->unpack_forward(n, first, buf);
   exchange->unpack_forward(n, first, buf);
 }
 
@@ -476,7 +500,8 @@ void FixBCMNSCD::unpack_reverse_comm(int n, int *list_, double *buf)
 // global state: the non-converged count and the walls
 void FixBCMNSCD::write_restart(FILE *fp)
 {
-  std::vector<double> buf = {double(nonconverged), energy.external, energy.walls, energy.dissipated};
+  std::vector<double> buf = {double(nonconverged), energy.external, energy.walls, energy.dissipated,
+                             energy.elastic, energy.released};
   walls->pack_restart(buf);
   if (comm->me == 0) {
     const int size = int(buf.size() * sizeof(double));
@@ -490,7 +515,8 @@ void FixBCMNSCD::restart(char *buf)
   auto *d = reinterpret_cast<double *>(buf);
   nonconverged = bigint(d[0]);
   energy.external = d[1], energy.walls = d[2], energy.dissipated = d[3];
-  walls->unpack_restart(d + 4);
+  energy.elastic = d[4], energy.released = d[5];
+  walls->unpack_restart(d + 6);
 }
 
 double FixBCMNSCD::memory_usage()

@@ -20,6 +20,8 @@ FixStyle(bcm/nscd,FixBCMNSCD);
 
 #include "fix.h"
 
+#include "core/body_blocks.h"
+#include "core/bond_face.h"
 #include "core/nlgs_solver.h"
 #include "core/polyhedron_contact.h"
 
@@ -58,13 +60,14 @@ class FixBCMNSCD : public Fix {
     double theta = 0.5;
     double alert = -1.0;          // < 0: 2% of the largest cell radius
     double mu = 0.4;              // cell-cell friction unless mu/pair says otherwise
-    double regularize = 0.05;     // proximal term of bond points within the sweeps, relative to W
+    double regularize = 0.05;     // proximal term of rigid bond points within the sweeps, relative to W
     int seed = 12345;
     bcm::NlgsOptions nlgs;
   } settings;
   std::vector<std::vector<double>> mu_type;    // per type pair, [1..ntypes]
   std::unique_ptr<class BCMWalls> walls;
   std::unique_ptr<class BCMRankExchange> exchange;
+  std::unique_ptr<class BCMGrainBonds> grain_bonds;
   class FixBCMContactHistory *history;
   class BodyBCMCell *cells;
   class BondBCM *bond;    // bond_style bcm, or none
@@ -87,14 +90,17 @@ class FixBCMNSCD : public Fix {
   std::vector<PointInfo> point_info;
   struct BondInfo {
     int a, b, type;
+    bool decided;    // this rank decides its failure (a copy elsewhere does not)
     double area;
     bcm::Vec3 n, center;
   };
   std::vector<BondInfo> bond_info;
+  bcm::BodyBlocks blocks;    // the cells joined by elastic bonds
 
   // --- the energy account (cumulative but for kinetic and residual)
   struct Energy {
     double kinetic = 0.0, external = 0.0, walls = 0.0, dissipated = 0.0, residual = 0.0;
+    double elastic = 0.0, released = 0.0;    // stored in the bonds; released by broken bonds
   } energy;
   std::vector<bcm::Vec3> v_start, w_start;    // every body's velocity at the start of the step
   void energy_begin();
@@ -110,8 +116,8 @@ class FixBCMNSCD : public Fix {
   void setup_bodies();
   void detect();
   void detect_bonds();
-  void add_contacts(int a, int b, const bcm::ContactManifold &m, int owner_local, tagint other, double mu,
-                    const BondInfo *bi = nullptr);
+  void add_contacts(int a, int b, const bcm::ContactManifold &m, int owner_local, tagint other, double mu);
+  void add_bond_points(const bcm::BondFace &face, int owner_local, tagint other, const BondInfo &bi);
   bool bonded(int i, tagint t) const;
   const bcm::ConvexBody &shape(int i);
   bcm::NlgsResult solve();

@@ -5,7 +5,7 @@
 
 // fix bcm/nscd: the energy account of a step (doc/Howto_bcm.rst, "Energy account"): kinetic
 // energy of the cells and stress walls, work of the external forces, of the moving walls and of
-// the point impulses, and the residual of their balance.
+// the point impulses, the elastic energy stored in the bonds, and the residual of the balance.
 
 #include "fix_bcm_nscd.h"
 
@@ -45,7 +45,8 @@ void FixBCMNSCD::energy_end()
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const double h = update->dt;
   // ke0, ke1, work of external forces, of moving walls, of the point impulses
-  double e[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  // ..., and the elastic energy stored in the bonds at the end of the step
+  double e[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (int i = 0; i < nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
     const double m = atom->rmass[i];
@@ -69,14 +70,17 @@ void FixBCMNSCD::energy_end()
     const Vec3 vb = 0.5 * (v_start[c.b] + bodies[c.b].v), wb = 0.5 * (w_start[c.b] + bodies[c.b].w);
     const Vec3 u = c.frame * ((vb + wb.cross(c.rb)) - (va + wa.cross(c.ra)));
     e[4] += c.r.dot(u);
+    if (c.law == bcm::SolverContact::ELASTIC) e[5] += 0.5 * c.r.dot(c.compliance.cwiseProduct(c.r));
     // a wall that moves by its prescribed velocity works on the cell it pushes
     if (wall && (*walls)[c.a - nall].style != BCMWalls::STRESS) e[3] += va.dot(c.frame.transpose() * c.r);
   }
-  double all[5];
-  MPI_Allreduce(e, all, 5, MPI_DOUBLE, MPI_SUM, world);
+  double all[6];
+  MPI_Allreduce(e, all, 6, MPI_DOUBLE, MPI_SUM, world);
   energy.kinetic = all[1];
   energy.external += all[2];
   energy.walls += all[3];
-  energy.dissipated -= all[4];
+  // the points' work that the bonds do not store is dissipated
+  energy.dissipated -= all[4] + (all[5] - energy.elastic);
+  energy.elastic = all[5];
   energy.residual = (all[1] - all[0]) - all[2] - all[3] - all[4];
 }

@@ -12,6 +12,7 @@
 #include "atom.h"
 #include "bcm_walls.h"
 #include "body_bcm_cell.h"
+#include "bcm_grain_bonds.h"
 #include "bond_bcm.h"
 #include "error.h"
 #include "fix_bcm_contact_history.h"
@@ -19,7 +20,6 @@
 #include "neighbor.h"
 #include "update.h"
 
-#include "core/bond_face.h"
 #include "core/delassus.h"
 
 #include <algorithm>
@@ -42,13 +42,10 @@ const bcm::ConvexBody &FixBCMNSCD::shape(int i)
   return shapes[i];
 }
 
-void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int own, tagint other, double mu,
-                              const BondInfo *bi)
+void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int own, tagint other, double mu)
 {
   const double h = update->dt;
   const Mat3 frame = bcm::contact_frame(m.normal);
-  BondBCM::PointLaw law{bcm::SolverContact::COULOMB, 0.0, 0.0};
-  if (bi) law = bond->point_law(bi->type, bi->area, m.npoints, h);
   for (int k = 0; k < m.npoints; k++) {
     bcm::SolverContact c;
     c.a = a;
@@ -61,19 +58,49 @@ void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int o
     c.rb = m.points[k].x + half - xm[b];
     c.mu = mu;
     c.shift = std::max(0.0, m.points[k].gap) / h;
-    if (bi) {
-      c.law = law.law;
-      c.cap_n = law.cap_n;
-      c.cap_t = law.cap_t;
-      c.bond = int(bi - bond_info.data());
-      // an opened face closes by a fraction of its gap per step; an overlap is not pushed apart
-      c.shift = BOND_DRIFT_GAIN * std::max(0.0, m.points[k].gap) / h;
-    }
     c.W.setZero();
     // warm start from the owner's history: same partner, point within a tenth of the cell size
     const Vec3 body_point = qm[own].conjugate() * (xm[b] + c.rb - xm[own]);
     const double r = atom->radius[own];
     c.r = frame * (h * history->find(own, other, body_point, 0.01 * r * r));
+    contacts.push_back(c);
+    point_info.push_back({m.points[k].gap, own, other});
+  }
+}
+
+// the points of an intact bond, at pairs of coincident vertices of the two faces
+void FixBCMNSCD::add_bond_points(const bcm::BondFace &face, int own, tagint other, const BondInfo &bi)
+{
+  const double h = update->dt;
+  const bcm::ContactManifold &m = face.points;
+  const Mat3 frame = bcm::contact_frame(m.normal);
+  const BondBCM::PointLaw law = bond->point_law(bi.type, bi.area, m.npoints, h);
+  for (int k = 0; k < m.npoints; k++) {
+    bcm::SolverContact c;
+    c.a = bi.a;
+    c.b = bi.b;
+    c.frame = frame;
+    c.law = law.law;
+    c.bond = int(&bi - bond_info.data());
+    const Vec3 &x = m.points[k].x;
+    if (law.law == bcm::SolverContact::ELASTIC) {
+      // the spring's opening since the faces were glued (doc/Howto_bcm.rst, "Bond stiffness")
+      c.ra = x - 0.5 * face.opening[k] - xm[bi.a];
+      c.rb = x + 0.5 * face.opening[k] - xm[bi.b];
+      c.compliance = law.compliance;
+      c.bias = frame * face.opening[k] / h;
+    } else {
+      const Vec3 half = 0.5 * m.points[k].gap * m.normal;
+      c.ra = x - half - xm[bi.a];
+      c.rb = x + half - xm[bi.b];
+      c.cap_n = law.cap_n;
+      c.cap_t = law.cap_t;
+      // an opened face closes by a fraction of its gap per step; an overlap is not pushed apart
+      c.shift = BOND_DRIFT_GAIN * std::max(0.0, m.points[k].gap) / h;
+      const Vec3 body_point = qm[own].conjugate() * (xm[bi.b] + c.rb - xm[own]);
+      const double r = atom->radius[own];
+      c.r = frame * (h * history->find(own, other, body_point, 0.01 * r * r));
+    }
     contacts.push_back(c);
     point_info.push_back({m.points[k].gap, own, other});
   }
@@ -106,7 +133,6 @@ void FixBCMNSCD::detect()
       add_contacts(a, b, m, a, tag[b], mu_of(type[a], type[b]));
     }
   }
-  if (bond) detect_bonds();
 
   // cell-wall
   for (std::size_t k = 0; k < walls->size(); k++) {
@@ -121,6 +147,7 @@ void FixBCMNSCD::detect()
       add_contacts(nall + int(k), i, m, i, -tagint(k + 1), (*walls)[k].mu);
     }
   }
+  if (bond) detect_bonds();
   MPI_Allreduce(&npairs, &last_contacts, 1, MPI_INT, MPI_SUM, world);
 }
 
@@ -135,27 +162,31 @@ bool FixBCMNSCD::bonded(int i, tagint t) const
   return false;
 }
 
-// every intact bond of this rank: points at the corners of the shared face
+// the intact bonds of every block this rank holds (bcm_grain_bonds.h): points at the corners of
+// the shared face; the copies of a block on other ranks are the same
 void FixBCMNSCD::detect_bonds()
 {
   const tagint *tag = atom->tag;
-  int **bondlist = neighbor->bondlist;
+  const int nall = atom->nlocal + atom->nghost;
+  std::vector<char> used(nall, 0);
+  for (const auto &c : contacts) {
+    if (c.a < nall) used[c.a] = 1;
+    used[c.b] = 1;
+  }
+  const std::vector<BCMGrainBonds::Bond> held = grain_bonds->held(used);
   bond_info.clear();
-  bond_info.reserve(neighbor->nbondlist);    // add_contacts keeps pointers into it
-  for (int e = 0; e < neighbor->nbondlist; e++) {
-    const int type = bondlist[e][2];
-    if (type <= 0) continue;
-    const int i1 = bondlist[e][0], i2 = bondlist[e][1];
-    if (atom->body[i1] < 0 || atom->body[i2] < 0) continue;
-    const int a = tag[i1] < tag[i2] ? i1 : i2, b = tag[i1] < tag[i2] ? i2 : i1;
+  bond_info.reserve(held.size());    // add_bond_points keeps pointers into it
+  for (const auto &hb : held) {
+    const int a = hb.a, b = hb.b;
+    if (atom->body[a] < 0 || atom->body[b] < 0) continue;
+    // a rigid bond law is solved point by point, once, by the rank that stores the bond
+    if (!hb.decided && bond->point_law(hb.type, 1.0, 1, 1.0).law != bcm::SolverContact::ELASTIC) continue;
     int fa, fb;
     cells->shared_face(a, b, fa, fb);
     const bcm::BondFace face = bcm::bond_face(shape(a), fa, shape(b), fb);
-    bond_info.push_back({a, b, type, face.area, face.points.normal, face.center});
-    // history is kept by the cell that stores the bond (owned here)
-    const int own = i1 < atom->nlocal ? i1 : i2;
-    add_contacts(a, b, face.points, own, own == a ? tag[b] : tag[a], 0.0, &bond_info.back());
+    bond_info.push_back({a, b, hb.type, hb.decided, face.area, face.points.normal, face.center});
+    // a rigid law's history is kept by an owned cell of the bond
+    const int own = a < atom->nlocal ? a : b;
+    add_bond_points(face, own, own == a ? tag[b] : tag[a], bond_info.back());
   }
 }
-
-// the Delassus blocks, the order of the points, mass splitting, the warm start and the sweeps

@@ -20,8 +20,14 @@ BondFace bond_face(const ConvexBody &a, int fa, const ConvexBody &b, int fb)
   const int np = reduce_to_four(pts.data(), int(pts.size()), n);
   f.points.npoints = np;
   for (int k = 0; k < np; k++) {
-    f.points.points[k] = pts[k];
-    f.center += pts[k].x / np;
+    const Vec3 xa = pts[k].x - 0.5 * pts[k].gap * n;
+    // b's vertex nearest to it: the same vertex of the tessellation
+    Vec3 xb = b.vertices[b.faces[fb][0]];
+    for (int v : b.faces[fb])
+      if ((b.vertices[v] - xa).squaredNorm() < (xb - xa).squaredNorm()) xb = b.vertices[v];
+    f.opening[k] = xb - xa;
+    f.points.points[k] = {0.5 * (xa + xb), n.dot(xb - xa)};
+    f.center += f.points.points[k].x / np;
   }
   f.area = a.area[fa];
   return f;

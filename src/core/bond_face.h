@@ -1,6 +1,7 @@
 /* BCM core: the points that carry a bond, at the corners of the face two cells share
-   (doc/Howto_bcm.rst, "Bonds"): at most 4 of the face's vertices, each with its gap to the
-   other cell's face plane. */
+   (doc/Howto_bcm.rst, "Bonds"): at most 4 of the face's vertices, each paired with the
+   coincident vertex of the other cell's face; their separation is the bond's opening since the
+   faces were glued. */
 #ifndef BCM_CORE_BOND_FACE_H
 #define BCM_CORE_BOND_FACE_H
 
@@ -9,7 +10,8 @@
 namespace bcm {
 
 struct BondFace {
-  ContactManifold points;        // normal from a to b, points midway between the two planes
+  ContactManifold points;        // normal from a to b, each point midway between its pair of vertices
+  Vec3 opening[4];               // per point: b's vertex minus a's
   Vec3 center = Vec3::Zero();    // mean of the points
   double area = 0.0;             // area of the face (on a)
 };

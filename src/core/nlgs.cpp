@@ -1,6 +1,8 @@
 /* BCM core: nonlinear Gauss-Seidel sweep. */
 #include "core/nlgs.h"
 
+#include "core/body_blocks.h"
+
 #include <cmath>
 
 namespace bcm {
@@ -26,33 +28,41 @@ void apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBod
   a.dl -= la;
 }
 
+void add_update(QuadSums &q, const Mat3 &W, const Vec3 &r0, const Vec3 &r)
+{
+  const Vec3 du = W * (r - r0), wr = W * r, rbar = 0.5 * (r + r0);
+  q.n += 1.0;
+  q.wr2 += wr.squaredNorm();
+  q.du2 += du.squaredNorm();
+  q.du2r2 += du.squaredNorm() * rbar.squaredNorm();
+  q.wrr += wr.dot(r);
+  q.dur += rbar.dot(du);
+}
+
 QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &order, std::vector<SolverBody> &bodies,
-               double relax)
+               double relax, const BodyBlocks *blocks)
 {
   QuadSums q;
   for (int k : order) {
     SolverContact &c = contacts[k];
+    if (blocks && blocks->solves(c)) continue;
     // b = U - W r: the velocity this point would have without its own impulse
     Vec3 b = relative_velocity(c, bodies) - c.W * c.r;
     b.z() += c.shift;
     Vec3 r;
     if (c.law == SolverContact::COULOMB) c.status = signorini_coulomb(c.W, c.Winv, b, c.mu, r);
+    else if (c.law == SolverContact::ELASTIC) r = -(c.Winv * (b + c.bias)), c.capped = false;
     else if (c.law == SolverContact::GLUED) r = -(c.Winv * b), c.capped = false;
     else if (c.law == SolverContact::TRESCA)
       c.capped = cohesive_tresca(c.W, c.Winv, b, c.cap_n, c.cap_t, r) != BondStatus::glued;
     else c.capped = !cohesive_mohr_coulomb(c.W, c.Winv, b, c.cap_n, c.cap_t, r);
     if (relax != 1.0) r = relax * r + (1.0 - relax) * c.r;
     const Vec3 dr = r - c.r;
-    if (r.squaredNorm() > 0.0 || c.r.squaredNorm() > 0.0 || c.law != SolverContact::COULOMB) {
-      const Vec3 du = c.W * dr, wr = c.W * r, rbar = 0.5 * (r + c.r);
-      q.n += 1.0;
-      q.wr2 += wr.squaredNorm();
-      q.du2 += du.squaredNorm();
-      q.du2r2 += du.squaredNorm() * rbar.squaredNorm();
-      q.wrr += wr.dot(r);
-      q.dur += rbar.dot(du);
+    if (r.squaredNorm() > 0.0 || c.r.squaredNorm() > 0.0 || c.law != SolverContact::COULOMB) add_update(q, c.W, c.r, r);
+    if (dr.squaredNorm() > 0.0) {
+      if (blocks && blocks->touches(c)) blocks->apply_impulse(c, dr, bodies);
+      else apply_impulse(c, dr, bodies);
     }
-    if (dr.squaredNorm() > 0.0) apply_impulse(c, dr, bodies);
     c.r = r;
   }
   return q;

@@ -28,10 +28,12 @@ struct SolverContact {
   double shift;             // added to U_n: max(0, g)/h for a contact, the gap closes at most within the step (IQS)
   Vec3 r = Vec3::Zero();    // impulse on b, local (t, s, n)
   ContactStatus status = ContactStatus::open;
-  // an intact bond point: a cohesive law with impulse caps a (tension) and c (shear) of the
-  // step, or GLUED (an unbreakable bond: no caps)
-  enum Law { COULOMB, TRESCA, MOHR, GLUED } law = COULOMB;
+  // an intact bond point: ELASTIC, a stiff spring U + C r + bias = 0 (C the diagonal compliance in
+  // (t, s, n), bias the spring's opening over h); or a rigid cohesive law with impulse caps a
+  // (tension) and c (shear) of the step; or GLUED (rigid, no caps)
+  enum Law { COULOMB, TRESCA, MOHR, GLUED, ELASTIC } law = COULOMB;
   double cap_n = 0.0, cap_t = 0.0;
+  Vec3 compliance = Vec3::Zero(), bias = Vec3::Zero();
   int bond = -1;               // index of its bond, for the failure test
   bool capped = false;         // the last solve hit a cap (Tresca) or slid/opened (Mohr)
 };
@@ -62,9 +64,16 @@ Vec3 relative_velocity(const SolverContact &c, const std::vector<SolverBody> &bo
 // apply impulse change dr (local) of contact c to its two bodies
 void apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies);
 
-// one sweep over contacts in `order`; returns the Quad sums of its updates
+// the Quad sums of one point's update from impulse r0 to r
+void add_update(QuadSums &q, const Mat3 &W, const Vec3 &r0, const Vec3 &r);
+
+class BodyBlocks;
+
+// one sweep over contacts in `order`; returns the Quad sums of its updates. With `blocks`, the
+// points that touch a block move its cells together and its elastic points are solved with it
+// (core/body_blocks.h).
 QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &order, std::vector<SolverBody> &bodies,
-               double relax);
+               double relax, const BodyBlocks *blocks = nullptr);
 
 }    // namespace bcm
 

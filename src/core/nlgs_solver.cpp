@@ -1,39 +1,56 @@
 /* BCM core: the nonlinear Gauss-Seidel solver of one time step. */
 #include "core/nlgs_solver.h"
 
+#include "core/body_blocks.h"
 #include "core/random.h"
 
 #include <utility>
 
 namespace bcm {
+namespace {
 
-void apply_warm_start(const std::vector<SolverContact> &contacts, std::vector<SolverBody> &bodies,
-                      RankExchange &exchange)
+void apply(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies, const BodyBlocks *blocks)
+{
+  if (blocks && blocks->touches(c)) blocks->apply_impulse(c, dr, bodies);
+  else apply_impulse(c, dr, bodies);
+}
+
+}    // namespace
+
+void apply_warm_start(std::vector<SolverContact> &contacts, std::vector<SolverBody> &bodies, RankExchange &exchange,
+                      const BodyBlocks *blocks)
 {
   exchange.begin_sweep(bodies);
+  if (blocks) blocks->settle(contacts, bodies);
   for (const auto &c : contacts)
-    if (c.r.squaredNorm() > 0.0) apply_impulse(c, c.r, bodies);
+    if (c.r.squaredNorm() > 0.0 && !(blocks && blocks->solves(c))) apply(c, c.r, bodies, blocks);
   exchange.end_sweep(bodies);
 }
 
 NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<int> &order,
                       std::vector<SolverBody> &bodies, const NlgsOptions &opt, RankExchange &exchange,
-                      long long npoints_global)
+                      long long npoints_global, const BodyBlocks *blocks)
 {
   NlgsResult res;
   res.converged = npoints_global == 0;
   Rng rng = stream(opt.seed, opt.stream_index);
-  const std::vector<int> backward(order.rbegin(), order.rend());
-  std::vector<int> shuffled = order;
+  // the points the blocks solve are not swept
+  std::vector<int> swept;
+  swept.reserve(order.size());
+  for (int k : order)
+    if (!(blocks && blocks->solves(contacts[k]))) swept.push_back(k);
+  const std::vector<int> backward(swept.rbegin(), swept.rend());
+  std::vector<int> shuffled = swept;
+
   while (!res.converged && res.sweeps < opt.max_sweeps) {
-    const std::vector<int> *ord = &order;
+    const std::vector<int> *ord = &swept;
     if (opt.order == SweepOrder::alternate && (res.sweeps % 2)) ord = &backward;
     if (opt.order == SweepOrder::random) {
       for (int k = int(shuffled.size()) - 1; k > 0; k--) std::swap(shuffled[k], shuffled[int(uniform01(rng) * (k + 1))]);
       ord = &shuffled;
     }
     exchange.begin_sweep(bodies);
-    const QuadSums q = sweep(contacts, *ord, bodies, opt.relax);
+    const QuadSums q = sweep(contacts, *ord, bodies, opt.relax, blocks);
     exchange.end_sweep(bodies);
     res.sweeps++;
     if (res.sweeps % opt.check_every == 0 || res.sweeps == opt.max_sweeps) {
@@ -46,6 +63,7 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       res.converged = norm.converged;
     }
   }
+  if (blocks) blocks->update_elastic(contacts, bodies);
   return res;
 }
 

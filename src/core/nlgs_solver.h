@@ -43,15 +43,17 @@ class RankExchange {
   virtual void sum(double *, int) {}
 };
 
-// apply the contacts' starting impulses r (the warm start) to the bodies
-void apply_warm_start(const std::vector<SolverContact> &contacts, std::vector<SolverBody> &bodies,
-                      RankExchange &exchange);
+// apply the contacts' starting impulses r (the warm start) to the bodies; with blocks, first
+// their elastic points' impulses for the free velocities (BodyBlocks::settle)
+void apply_warm_start(std::vector<SolverContact> &contacts, std::vector<SolverBody> &bodies, RankExchange &exchange,
+                      const BodyBlocks *blocks = nullptr);
 
 // sweep `contacts` in `order` (the forward order; alternate sweeps reverse it) until converged
-// or max_sweeps; npoints_global is the number of points over all ranks (0: nothing to solve)
+// or max_sweeps; npoints_global is the number of points over all ranks (0: nothing to solve);
+// blocks (may be null): the cells solved together with their elastic points
 NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<int> &order,
                       std::vector<SolverBody> &bodies, const NlgsOptions &options, RankExchange &exchange,
-                      long long npoints_global);
+                      long long npoints_global, const BodyBlocks *blocks = nullptr);
 
 }    // namespace bcm
 

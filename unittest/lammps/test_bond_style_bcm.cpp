@@ -19,7 +19,6 @@
 #include <cstdio>
 #include <fstream>
 #include <mpi.h>
-#include <set>
 #include <sstream>
 
 using namespace LAMMPS_NS;
@@ -51,6 +50,13 @@ void write_row(const std::string &file, int n)
     out << "\n0 0 0 0 " << left << " " << right << "\n";
     for (const auto &v : c.vertices) out << fmt::format("{} {} {}\n", v.x(), v.y(), v.z());
   }
+}
+
+// elastic bonds stiff on the scale of a step (k s h^2 / m = 10 C_t for h = 0.01): the cubes move
+// together until a face fails, and a face's force follows the load within the step
+std::string stiff(double ct, double cs)
+{
+  return fmt::format(" stiffness {} {}", 1e5 * ct, 1e5 * cs);
 }
 
 const std::string style = "units lj\n"
@@ -89,7 +95,7 @@ TEST_F(BondBCMTest, PairBreaksInTensionAtCtS)
 {
   for (double ct : {0.1, 1.0, 10.0}) {
     run("clear");
-    row(2, fmt::format("1 {} {}", ct, 2 * ct));
+    row(2, fmt::format("1 {} {}", ct, 2 * ct) + stiff(ct, 2 * ct));
     // equal and opposite pulls through the centres, F = rate * time
     const double rate = 0.001 * ct;
     run(fmt::format("variable F equal {}*step\nvariable mF equal -v_F\n"
@@ -121,7 +127,7 @@ TEST_F(BondBCMTest, RowBreaksInShearAtCsS)
   // its cap
   for (double cs : {0.1, 1.0, 10.0}) {
     run("clear");
-    row(3, fmt::format("1 {} {}", 2 * cs, cs));
+    row(3, fmt::format("1 {} {}", 2 * cs, cs) + stiff(2 * cs, cs));
     const double rate = 0.002 * cs;
     run(fmt::format("variable F equal {}*step\nvariable hF equal -0.5*v_F\n"
                     "group outer id 1 3\ngroup mid id 2\n"
@@ -141,7 +147,7 @@ TEST_F(BondBCMTest, BrokenFaceSlidesWithCoulombFriction)
 {
   // after a shear break the faces are frictional contacts: pressed by P, the middle cube slides
   // when the shear passes 2 mu P and accelerates at (F - 2 mu P) / m
-  row(3, "1 2.0 1.0");
+  row(3, "1 2.0 1.0" + stiff(2.0, 1.0));
   const double mu = 0.4, P = 3.0;
   run(fmt::format("variable F equal 4.0\nvariable hF equal -0.5*v_F\n"
                   "group outer id 1 3\ngroup mid id 2\ngroup left id 1\ngroup right id 3\n"
@@ -221,11 +227,13 @@ TEST_F(BondBCMTest, GrainBetweenPlatesBreaksAtAForceProportionalToCt)
   EXPECT_EQ(lost[0], lost[1]);
 }
 
-// A dense pile of 8 glued grains settling under gravity (impacts, unconverged steps): every
-// bond lost is lost on a converged step and at its strength, F / (C S) >= 1 - 1e-6 in the log
-TEST_F(BondBCMTest, DensePileLosesBondsOnlyOnConvergedStepsAtTheirStrength)
+// A dense pile of 8 glued grains settling under gravity into a walled box: the loads (weights,
+// slow impacts) stay below 1e-3 C_t S, so no bond may be lost; the energy account closes and
+// the dissipation never falls by more than the solver's tolerance. Rigid bonds (law tresca) lose
+// bonds here and feed energy in.
+TEST_F(BondBCMTest, DensePileHoldsItsBondsAndClosesItsEnergy)
 {
-  const std::string log = prefix + "pile_broken.txt", conv = prefix + "pile_steps.txt";
+  const std::string log = prefix + "pile_broken.txt", steps = prefix + "pile_steps.txt";
   run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
       "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
       "region box block 0 0.0025 0 0.0025 0 0.005\n"
@@ -235,44 +243,46 @@ TEST_F(BondBCMTest, DensePileLosesBondsOnlyOnConvergedStepsAtTheirStrength)
       "spacing 0.00125\n"
       "bond_style bcm log " + log + "\nbond_coeff 1 1e6 1e6\ncompute cb all bcm/bonds\n"
       "fix g all gravity 9.81 vector 0 0 -1\n"
-      "fix nscd all bcm/nscd mu 0.4 tol 1e-4 wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 "
+      "fix nscd all bcm/nscd mu 0.4 tol 1e-4 order random wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 "
       "wall ylo fixed 0 wall yhi fixed 0.0025\n"
-      "timestep 2e-5\nvariable unconverged equal f_nscd[5]\n"
-      "fix steps all print 1 \"$(step) ${unconverged}\" file " + conv + " screen no\n"
+      "timestep 2e-5\n"
+      // five walls: the energy account starts at 8 + 15 + 1
+      "variable unconverged equal f_nscd[5]\nvariable external equal f_nscd[25]\n"
+      "variable dissipated equal f_nscd[27]\nvariable residual equal f_nscd[28]\n"
+      "fix steps all print 1 \"$(step) ${unconverged} ${external} ${dissipated} ${residual}\" file " + steps +
+      " screen no\n"
       "thermo 100\nrun 900 post no\nunfix steps");
-  const double lost = eq("c_cb[3]") + eq("c_cb[4]");
-  if (me == 0) {
-    // the steps that did not converge: where the count went up
-    std::set<long> unconverged;
-    std::ifstream in(conv);
-    std::string line;
-    double prev = 0.0;
-    int unconverged_steps = 0;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      long step;
-      double count;
-      std::istringstream(line) >> step >> count;
-      if (count > prev) unconverged.insert(step), unconverged_steps++;
-      prev = count;
-    }
-    EXPECT_GT(unconverged_steps, 0) << "the pile is meant to have steps that do not converge";
-    std::ifstream b(log);
-    int breaks = 0;
-    while (std::getline(b, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      std::istringstream f(line);
-      long step;
-      double ta, tb, grain, mode, fn, ft, area, ratio;
-      f >> step >> ta >> tb >> grain >> mode >> fn >> ft >> area >> ratio;
-      breaks++;
-      EXPECT_EQ(unconverged.count(step), 0u) << "bond " << ta << "-" << tb << " lost on unconverged step " << step;
-      // the ratio from the logged forces and area, as the paper defines failure (C_t = C_s)
-      EXPECT_GE(std::max(-fn, ft) / (1e6 * area), 1.0 - 1e-6) << line;
-      EXPECT_NEAR(ratio, std::max(-fn, ft) / (1e6 * area), 1e-6) << line;
-    }
-    EXPECT_EQ(breaks, int(lost));
+  EXPECT_EQ(eq("c_cb[3]") + eq("c_cb[4]"), 0.0) << "bonds lost under loads below 1e-3 C_t";
+  EXPECT_GT(eq("c_cb[2]"), 200.0);
+  if (me != 0) return;
+  std::ifstream in(steps);
+  std::string line;
+  double prev_unconverged = 0.0, prev_dissipated = 0.0, work = 0.0, worst_residual = 0.0, worst_drop = 0.0;
+  int nsteps = 0, unconverged = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    long step;
+    double count, external, dissipated, residual;
+    std::istringstream(line) >> step >> count >> external >> dissipated >> residual;
+    nsteps++;
+    if (count > prev_unconverged) unconverged++;
+    work = std::max(work, std::fabs(external));
+    worst_residual = std::max(worst_residual, std::fabs(residual));
+    worst_drop = std::max(worst_drop, prev_dissipated - dissipated);
+    prev_unconverged = count, prev_dissipated = dissipated;
   }
+  ASSERT_EQ(nsteps, 901);    // the setup step, then 900
+  ASSERT_GT(work, 0.0);
+  std::fprintf(stderr, "[ pile ] %d of %d steps unconverged; energy residual %.3g, largest fall of the dissipation "
+               "%.3g, of a work %.3g\n", unconverged, nsteps, worst_residual, worst_drop, work);
+  EXPECT_LE(unconverged, nsteps / 100);
+  EXPECT_LT(worst_residual, 1e-9 * work);
+  EXPECT_LT(worst_drop, 1e-4 * work);
+  std::ifstream b(log);
+  int breaks = 0;
+  while (std::getline(b, line))
+    if (!line.empty() && line[0] != '#') breaks++;
+  EXPECT_EQ(breaks, 0);
 }
 
 TEST_F(BondBCMTest, Errors)
@@ -290,7 +300,10 @@ TEST_F(BondBCMTest, Errors)
   command("bond_style bcm");
   command("bond_coeff 1 1.0 1.0");
   TEST_FAILURE(".*strengths must be positive.*", command("bond_coeff 1 -1 1"););
-  TEST_FAILURE(".*law must be tresca or mohr.*", command("bond_coeff 1 1 1 law weird"););
+  TEST_FAILURE(".*law must be elastic, tresca or mohr.*", command("bond_coeff 1 1 1 law weird"););
+  TEST_FAILURE(".*stiffness must be positive, got k_n = -1.*", command("bond_coeff 1 1 1 stiffness -1 1"););
+  TEST_FAILURE(".*(stiffness must be positive|Expected floating point).*", command("bond_coeff 1 1 1 stiffness 1 nan"););
+  TEST_FAILURE(".*Illegal bond_coeff stiffness command: missing argument.*", command("bond_coeff 1 1 1 stiffness 1"););
   TEST_FAILURE(".*Unknown bond_style bcm coefficient keyword.*", command("bond_coeff 1 1 1 colour"););
   TEST_FAILURE(".*Incorrect args for bond_style bcm.*", command("bond_coeff 1 1"););
   command("clear");

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Dense packing of breakable glued grains (in.dense): the whole protocol (deposition, then a
+# lid raised to 0.05 C_t) on 1, 2 and 4 MPI ranks, then the rigid-bond solver (law tresca, the
+# bonds swept point by point) against the elastic blocks on the same slice of the deposition on
+# one rank. Prints summarize.py's numbers and fix bcm/nscd's timings per run.
+#   examples/bench/dense/bench.sh [lmp] [ranks...]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+lmp=${1:-$("$here/../../../tools/build.sh" | tail -n 1)}
+shift || true
+ranks=${*:-1 2 4}
+cd "$here"
+timing() { grep -h "^Fix bcm/nscd" "$1" | sed 's/^/    /'; }
+for np in $ranks; do
+  rm -rf "np$np" && mkdir -p "np$np"
+  mpirun -np "$np" "$lmp" -in in.dense -var out "np$np" -log "np$np/log.lammps" -screen none
+  python3 summarize.py "np$np"
+  timing "np$np/log.lammps"
+done
+slice=1500
+for law in elastic tresca; do
+  rm -rf "slice_$law" && mkdir -p "slice_$law"
+  "$lmp" -in in.dense -var law $law -var out "slice_$law" -var deposit $slice -var ramp 0 -var hold 0 \
+    -log "slice_$law/log.lammps" -screen none
+  echo "== the first $slice steps of the deposition, law $law, 1 rank"
+  timing "slice_$law/log.lammps" | head -1
+  python3 summarize.py "slice_$law" | grep -E "deposition|bonds lost|no bond"
+done

@@ -1,0 +1,184 @@
+/* BCM core: blocks of cells joined by elastic bond points. */
+#include "core/body_blocks.h"
+
+#include "core/delassus.h"
+
+#include <numeric>
+
+namespace bcm {
+namespace {
+
+using Mat63 = Eigen::Matrix<double, 6, 3>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+// the generalized force (force, torque) on one body of point c per unit local impulse on b
+Mat63 side_map(const SolverContact &c, bool b_side)
+{
+  const Mat3 pt = c.frame.transpose();
+  const double sign = b_side ? 1.0 : -1.0;
+  Mat63 h;
+  h.topRows<3>() = sign * pt;
+  h.bottomRows<3>() = sign * cross_matrix(b_side ? c.rb : c.ra) * pt;
+  return h;
+}
+
+// a body's own inverse mass matrix (6 x 6)
+Eigen::Matrix<double, 6, 6> inverse_mass(const SolverBody &b)
+{
+  Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Zero();
+  m.topLeftCorner<3, 3>() = b.inv_mass;
+  m.bottomRightCorner<3, 3>() = b.inv_inertia;
+  return m;
+}
+
+int find(std::vector<int> &parent, int i)
+{
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+}    // namespace
+
+void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies)
+{
+  const int nb = int(bodies.size());
+  std::vector<int> parent(nb), count(nb, 1);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const auto &c : points) {
+    if (c.law != SolverContact::ELASTIC) continue;
+    const int x = find(parent, c.a), y = find(parent, c.b);
+    if (x == y) continue;
+    parent[y] = x;
+    count[x] += count[y];
+  }
+  block.assign(nb, -1);
+  slot.assign(nb, -1);
+  blocks.clear();
+  std::vector<int> root_block(nb, -1);
+  for (const auto &c : points) {
+    if (c.law != SolverContact::ELASTIC) continue;
+    const int r = find(parent, c.a);
+    if (count[r] > MAX_CELLS) continue;
+    if (root_block[r] < 0) root_block[r] = int(blocks.size()), blocks.emplace_back();
+    for (int body : {c.a, c.b})
+      if (block[body] < 0) {
+        Block &bl = blocks[root_block[r]];
+        block[body] = root_block[r];
+        slot[body] = int(bl.cells.size());
+        bl.cells.push_back(body);
+      }
+  }
+  for (int k = 0; k < int(points.size()); k++)
+    if (points[k].law == SolverContact::ELASTIC && block[points[k].b] >= 0) blocks[block[points[k].b]].elastic.push_back(k);
+
+  for (Block &bl : blocks) {
+    const int n = 6 * int(bl.cells.size());
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
+    for (int k = 0; k < int(bl.cells.size()); k++) {
+      const SolverBody &b = bodies[bl.cells[k]];
+      K.block<3, 3>(6 * k, 6 * k) = b.inv_mass.inverse();
+      K.block<3, 3>(6 * k + 3, 6 * k + 3) = b.inv_inertia.inverse();
+    }
+    for (int p : bl.elastic) {
+      const SolverContact &c = points[p];
+      const Mat3 stiff = c.compliance.cwiseInverse().asDiagonal();
+      const Mat63 h[2] = {side_map(c, false), side_map(c, true)};
+      const int row[2] = {6 * slot[c.a], 6 * slot[c.b]};
+      for (int s = 0; s < 2; s++)
+        for (int t = 0; t < 2; t++) K.block<6, 6>(row[s], row[t]) += h[s] * stiff * h[t].transpose();
+    }
+    Eigen::LLT<Eigen::MatrixXd> llt(K);
+    bl.Kinv = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  }
+}
+
+Mat3 BodyBlocks::delassus(const SolverContact &c, const std::vector<SolverBody> &bodies) const
+{
+  const int ba = block_of(c.a), bb = block_of(c.b);
+  const Mat63 ha = side_map(c, false), hb = side_map(c, true);
+  auto own = [&](int body, const Mat63 &h) -> Mat3 {
+    const int bl = block_of(body);
+    if (bl < 0) return h.transpose() * inverse_mass(bodies[body]) * h;
+    const int r = 6 * slot[body];
+    return h.transpose() * blocks[bl].Kinv.block<6, 6>(r, r) * h;
+  };
+  Mat3 W = own(c.a, ha) + own(c.b, hb);
+  if (ba >= 0 && ba == bb) {
+    const Eigen::Matrix<double, 6, 6> cross = blocks[ba].Kinv.block<6, 6>(6 * slot[c.a], 6 * slot[c.b]);
+    W += ha.transpose() * cross * hb + hb.transpose() * cross.transpose() * ha;
+  }
+  return W;
+}
+
+void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies) const
+{
+  for (int s = 0; s < 2; s++) {
+    const int body = s ? c.b : c.a;
+    const Vec6 g = side_map(c, s == 1) * dr;
+    SolverBody &self = bodies[body];
+    self.dp += g.head<3>();
+    self.dl += g.tail<3>();
+    const int bl = block_of(body);
+    if (bl < 0) {
+      self.v += self.inv_mass * g.head<3>();
+      self.w += self.inv_inertia * g.tail<3>();
+      continue;
+    }
+    const Block &blk = blocks[bl];
+    const Eigen::VectorXd dv = blk.Kinv.middleCols<6>(6 * slot[body]) * g;
+    for (int k = 0; k < int(blk.cells.size()); k++) {
+      SolverBody &m = bodies[blk.cells[k]];
+      m.v += dv.segment<3>(6 * k);
+      m.w += dv.segment<3>(6 * k + 3);
+    }
+  }
+}
+
+void BodyBlocks::settle(const std::vector<SolverContact> &points, std::vector<SolverBody> &bodies) const
+{
+  for (const Block &blk : blocks) {
+    // K dv = -sum_b H_b C_b^-1 (U_b + bias_b)
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(6 * int(blk.cells.size()));
+    for (int p : blk.elastic) {
+      const SolverContact &c = points[p];
+      const Vec3 f = -(relative_velocity(c, bodies) + c.bias).cwiseQuotient(c.compliance);
+      rhs.segment<6>(6 * slot[c.a]) += side_map(c, false) * f;
+      rhs.segment<6>(6 * slot[c.b]) += side_map(c, true) * f;
+    }
+    const Eigen::VectorXd dv = blk.Kinv * rhs;
+    for (int k = 0; k < int(blk.cells.size()); k++) {
+      SolverBody &m = bodies[blk.cells[k]];
+      m.v += dv.segment<3>(6 * k);
+      m.w += dv.segment<3>(6 * k + 3);
+    }
+  }
+}
+
+void BodyBlocks::update_elastic(std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies) const
+{
+  for (const Block &blk : blocks)
+    for (int p : blk.elastic) {
+      SolverContact &c = points[p];
+      c.r = -(relative_velocity(c, bodies) + c.bias).cwiseQuotient(c.compliance);
+    }
+}
+
+void prepare_points(std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies,
+                    const BodyBlocks *blocks, double regularize)
+{
+  for (auto &c : points) {
+    const SolverBody &a = bodies[c.a], &b = bodies[c.b];
+    const Mat3 own = delassus(c.frame, body_response(a.inv_mass, a.inv_inertia, c.ra),
+                              body_response(b.inv_mass, b.inv_inertia, c.rb));
+    if (c.law == SolverContact::ELASTIC) {
+      c.W = own;    // the rigid measure of its updates
+      c.Winv = (own + Mat3(c.compliance.asDiagonal())).inverse();
+      continue;
+    }
+    c.W = blocks && blocks->touches(c) ? blocks->delassus(c, bodies) : own;
+    if (c.law != SolverContact::COULOMB) c.W += regularize * (c.W.trace() / 3.0) * Mat3::Identity();
+    c.Winv = c.W.inverse();
+  }
+}
+
+}    // namespace bcm

@@ -1,0 +1,67 @@
+/* BCM core: the cells that elastic bond points join (an intact grain, a fragment), solved as one
+   body within the Gauss-Seidel sweeps (doc/Howto_bcm.rst, "Bond stiffness" and "Solver").
+   For a block of n cells with masses M and elastic points of compliance C,
+   K = M + sum_b H_b C_b^-1 H_b^T (6n x 6n) is inverted once per step. An impulse dr at a
+   contact point on a cell of the block moves all its cells at once, dv = K^-1 H dr, and the
+   elastic points' impulses follow the velocities, r_b = -C_b^-1 (U_b + bias_b): the bonds of a
+   block are solved exactly, whatever the indeterminacy of a hyperstatic grain. */
+#ifndef BCM_CORE_BODY_BLOCKS_H
+#define BCM_CORE_BODY_BLOCKS_H
+
+#include "core/nlgs.h"
+
+#include <Eigen/Dense>
+
+#include <vector>
+
+namespace bcm {
+
+class BodyBlocks {
+ public:
+  // a component of more cells is left to the point-by-point sweep (its dense K would not pay)
+  static constexpr int MAX_CELLS = 64;
+
+  // join the bodies that ELASTIC points link; bodies' inv_mass and inv_inertia as the sweep
+  // will use them (split masses included), every elastic point's compliance > 0
+  void build(const std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies);
+
+  int nblocks() const { return int(blocks.size()); }
+  int block_of(int body) const { return body < int(block.size()) ? block[body] : -1; }
+  // an elastic point inside a block: solved with the block, not swept
+  bool solves(const SolverContact &c) const { return c.law == SolverContact::ELASTIC && block_of(c.b) >= 0; }
+  // a point one of whose bodies is in a block
+  bool touches(const SolverContact &c) const { return block_of(c.a) >= 0 || block_of(c.b) >= 0; }
+
+  // the 3x3 Delassus block of point c, the blocks' elasticity included
+  Mat3 delassus(const SolverContact &c, const std::vector<SolverBody> &bodies) const;
+  // impulse change dr (local) at point c: velocities of every cell of the blocks it touches,
+  // the applied impulse of its two bodies (dp, dl)
+  void apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies) const;
+  // at the start of a step, before any contact impulse: the blocks' velocities that their
+  // elastic points give
+  void settle(const std::vector<SolverContact> &points, std::vector<SolverBody> &bodies) const;
+  // the elastic points' impulses from the velocities. They are functions of the velocities, not
+  // iterates: the sweeps and the convergence test leave them out, and they are set once the
+  // velocities are final. (The applied impulses dp, dl of a block's cells leave them out too:
+  // between ranks a block's cells exchange velocity changes.)
+  void update_elastic(std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies) const;
+
+ private:
+  struct Block {
+    std::vector<int> cells;      // body indices; cell k has rows 6k..6k+5 (v, then w)
+    std::vector<int> elastic;    // its elastic points
+    Eigen::MatrixXd Kinv;
+  };
+  std::vector<int> block, slot;    // per body: its block (-1: none) and its index in it
+  std::vector<Block> blocks;
+};
+
+// the Delassus blocks of all points and their inverses: through the blocks for points touching
+// one; (W + C)^-1 for an elastic point swept on its own; `regularize` adds regularize tr(W)/3 to
+// the W of rigid bond points (TRESCA, MOHR, GLUED)
+void prepare_points(std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies,
+                    const BodyBlocks *blocks, double regularize = 0.0);
+
+}    // namespace bcm
+
+#endif

@@ -1,0 +1,182 @@
+// Cells joined by elastic bond points, solved as blocks: a glued pair under a stiff bond
+// responds as one rigid body, faces share a load in proportion to their areas, a glued stack
+// settles to its static bond force, and the impulses balance the momentum.
+#include "core/body_blocks.h"
+#include "core/delassus.h"
+#include "core/nlgs_solver.h"
+
+#include <gtest/gtest.h>
+
+using namespace bcm;
+
+namespace {
+
+// a box of mass m and sides (a, b, c), centre at x (the position only sets lever arms)
+SolverBody box(double m, double a, double b, double c)
+{
+  SolverBody s;
+  s.inv_mass = Mat3::Identity() / m;
+  s.inv_inertia = Vec3(12.0 / (m * (b * b + c * c)), 12.0 / (m * (a * a + c * c)), 12.0 / (m * (a * a + b * b)))
+                      .asDiagonal();
+  return s;
+}
+
+SolverContact point(int a, int b, const Vec3 &ra, const Vec3 &rb, const Vec3 &n)
+{
+  SolverContact c;
+  c.a = a, c.b = b, c.ra = ra, c.rb = rb, c.frame = contact_frame(n), c.mu = 0.5;
+  return c;
+}
+
+// the four corners of a w x d rectangle in the plane z = z0 of a and b (centres ca, cb),
+// glued with stiffness k per unit area over a step h
+void glue(std::vector<SolverContact> &pts, int a, int b, const Vec3 &ca, const Vec3 &cb, double w, double d, double z0,
+          double k, double h)
+{
+  for (double x : {-0.5 * w, 0.5 * w})
+    for (double y : {-0.5 * d, 0.5 * d}) {
+      const Vec3 p(x, y, z0);
+      SolverContact c = point(a, b, p - ca, p - cb, Vec3::UnitZ());
+      c.law = SolverContact::ELASTIC;
+      c.compliance = Vec3::Constant(1.0 / (k * 0.25 * w * d * h * h));
+      pts.push_back(c);
+    }
+}
+
+std::vector<int> identity_order(std::size_t n)
+{
+  std::vector<int> o(n);
+  for (std::size_t k = 0; k < n; k++) o[k] = int(k);
+  return o;
+}
+
+// one step's solve, serially: the blocks of the elastic points (or none), the warm start, the sweeps
+NlgsResult solve(std::vector<SolverContact> &pts, std::vector<SolverBody> &bodies, bool with_blocks, double tol,
+                 int max_sweeps = 1000)
+{
+  BodyBlocks blocks;
+  if (with_blocks) blocks.build(pts, bodies);
+  const BodyBlocks *b = with_blocks ? &blocks : nullptr;
+  prepare_points(pts, bodies, b);
+  RankExchange serial;
+  NlgsOptions opt;
+  opt.tol = tol;
+  opt.check_every = 1;
+  opt.max_sweeps = max_sweeps;
+  apply_warm_start(pts, bodies, serial, b);
+  return nlgs_solve(pts, identity_order(pts.size()), bodies, opt, serial, long(pts.size()), b);
+}
+
+Vec3 face_force(const std::vector<SolverContact> &pts, int first, int count)
+{
+  Vec3 f = Vec3::Zero();
+  for (int k = first; k < first + count; k++) f += pts[k].frame.transpose() * pts[k].r;
+  return f;
+}
+
+}    // namespace
+
+TEST(BodyBlocks, StiffPairRespondsAsOneRigidBody)
+{
+  // two unit cubes glued on their shared face z = 0; a contact point at a corner of the top cube
+  std::vector<SolverBody> bodies = {box(1, 1, 1, 1), box(1, 1, 1, 1), SolverBody()};
+  const Vec3 ca(0, 0, -0.5), cb(0, 0, 0.5);
+  std::vector<SolverContact> pts;
+  glue(pts, 0, 1, ca, cb, 1, 1, 0, 1e14, 1e-3);
+  const Vec3 corner(0.5, 0.5, 1.0);
+  pts.push_back(point(2, 1, Vec3::Zero(), corner - cb, Vec3(1, 1, 1).normalized()));
+  BodyBlocks blocks;
+  blocks.build(pts, bodies);
+  ASSERT_EQ(blocks.nblocks(), 1);
+  EXPECT_TRUE(blocks.solves(pts[0]));
+  EXPECT_FALSE(blocks.solves(pts.back()));
+  const Mat3 W = blocks.delassus(pts.back(), bodies);
+  // the rigid 1 x 1 x 2 box of mass 2 centred at the origin
+  const SolverBody rigid = box(2, 1, 1, 2);
+  const Mat3 expect = delassus(pts.back().frame, body_response(rigid.inv_mass, rigid.inv_inertia, corner),
+                               body_response(Mat3::Zero(), Mat3::Zero(), Vec3::Zero()));
+  EXPECT_LT((W - expect).norm(), 1e-6 * expect.norm());
+}
+
+TEST(BodyBlocks, FacesShareALoadInProportionToTheirAreas)
+{
+  // a large face and a sliver a hundred times smaller between the same two cells, both centred
+  // on the line of the pull
+  const double h = 1e-4, k = 1e12, pull = 2.0;
+  std::vector<SolverBody> bodies = {box(1, 1, 1, 1), box(1, 1, 1, 1)};
+  bodies[0].v = Vec3(0, 0, -pull), bodies[1].v = Vec3(0, 0, pull);
+  const Vec3 ca(0, 0, -0.5), cb(0, 0, 0.5);
+  std::vector<SolverContact> pts;
+  glue(pts, 0, 1, ca, cb, 0.8, 0.8, 0, k, h);      // area 0.64
+  glue(pts, 0, 1, ca, cb, 0.9, 0.0064, 0, k, h);   // area 0.00576, a sliver
+  EXPECT_TRUE(solve(pts, bodies, true, 1e-10).converged);
+  const double large = -face_force(pts, 0, 4).z(), sliver = -face_force(pts, 4, 4).z();
+  ASSERT_GT(large, 0.0);
+  EXPECT_NEAR(sliver / large, 0.00576 / 0.64, 0.05 * 0.00576 / 0.64);
+  // the bonds stop the pull within the step: momentum of each cell balances the bond impulses
+  EXPECT_NEAR(large + sliver, pull - bodies[1].v.z(), 1e-7 * pull);
+  EXPECT_LT(std::fabs(bodies[1].v.z() - bodies[0].v.z()), 1e-3 * pull);
+}
+
+TEST(BodyBlocks, GluedStackSettlesToItsStaticBondForce)
+{
+  // cube b glued on top of cube a, a resting on the ground (rigid contacts): step after step the
+  // bond carries b's weight and the ground both weights
+  const double g = 9.81, h = 1e-3, k = 1e9, ma = 1.0, mb = 3.0;
+  std::vector<SolverBody> bodies = {SolverBody(), box(ma, 1, 1, 1), box(mb, 1, 1, 1)};
+  Vec3 xa(0, 0, 0.5), xb(0, 0, 1.5);
+  Vec3 va = Vec3::Zero(), vb = Vec3::Zero();
+  double bond = 0.0, ground = 0.0;
+  int sweeps = 0;
+  Vec3 warm[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};    // the ground points' last impulses
+  for (int step = 0; step < 300; step++) {
+    std::vector<SolverContact> pts;
+    for (double x : {-0.5, 0.5})
+      for (double y : {-0.5, 0.5}) {
+        SolverContact c = point(0, 1, Vec3(x, y, 0), Vec3(x, y, 0) - xa, Vec3::UnitZ());
+        c.shift = std::max(0.0, xa.z() - 0.5) / h;
+        c.r = warm[pts.size()];
+        pts.push_back(c);
+      }
+    glue(pts, 1, 2, xa, xb, 1, 1, 1.0, k, h);
+    // the spring's opening: the faces coincide at xb - xa = 1
+    for (int p = 4; p < 8; p++) pts[p].bias = pts[p].frame * Vec3(0, 0, (xb - xa).z() - 1.0) / h;
+    bodies[1].v = va + Vec3(0, 0, -g * h), bodies[2].v = vb + Vec3(0, 0, -g * h);
+    bodies[1].w.setZero(), bodies[2].w.setZero();
+    const NlgsResult res = solve(pts, bodies, true, 1e-10);
+    ASSERT_TRUE(res.converged) << "step " << step;
+    if (step >= 10) sweeps = std::max(sweeps, res.sweeps);
+    for (int p = 0; p < 4; p++) warm[p] = pts[p].r;
+    va = bodies[1].v, vb = bodies[2].v;
+    xa += h * va, xb += h * vb;
+    bond = face_force(pts, 4, 4).z() / h, ground = face_force(pts, 0, 4).z() / h;
+  }
+  EXPECT_NEAR(bond, mb * g, 1e-6 * mb * g);    // the bond holds b up
+  EXPECT_NEAR(ground, (ma + mb) * g, 1e-6 * (ma + mb) * g);
+  // the spring's static compression, m_b g / k S
+  EXPECT_NEAR((xb - xa).z() - 1.0, -mb * g / k, 1e-3 * mb * g / k);
+  EXPECT_LE(sweeps, 2);    // settled and warm started: the block needs no iteration
+}
+
+TEST(BodyBlocks, ElasticPointsSweptOneByOneReachTheSameSolution)
+{
+  // without blocks the elastic points are swept like any other: same converged impulses
+  const double h = 1e-4, k = 1e8;
+  auto run = [&](bool with_blocks) {
+    std::vector<SolverBody> bodies = {box(1, 1, 1, 1), box(2, 1, 1, 1)};
+    bodies[0].v = Vec3(0.1, 0, -1), bodies[1].v = Vec3(0, 0.3, 1);
+    bodies[1].w = Vec3(0.5, 0, 0);
+    std::vector<SolverContact> pts;
+    glue(pts, 0, 1, Vec3(0, 0, -0.5), Vec3(0, 0, 0.5), 1, 0.5, 0, k, h);
+    const NlgsResult res = solve(pts, bodies, with_blocks, 1e-12, 100000);
+    EXPECT_TRUE(res.converged);
+    std::vector<Vec3> r;
+    for (const auto &c : pts) r.push_back(c.r);
+    return std::make_pair(r, res.sweeps);
+  };
+  const auto [rb, nb] = run(true);
+  const auto [rp, np] = run(false);
+  for (std::size_t k = 0; k < rb.size(); k++) EXPECT_LT((rb[k] - rp[k]).norm(), 1e-6 * rb[k].norm());
+  EXPECT_LE(nb, 2);    // a block alone is solved exactly
+  EXPECT_GT(np, nb);
+}
