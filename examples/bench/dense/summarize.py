@@ -46,7 +46,8 @@ def summarize(folder):
     try:
         with open(f'{folder}/summary') as f:
             for line in f:
-                m = re.match(r'(settled height|initial bonds|box side|kinetic energy at the end of the deposition) (\S+)',
+                m = re.match(r'(settled height|initial bonds|box side|kinetic energy at the end of the deposition|mean height|'
+                             r'loaded mean height) (\S+)',
                              line)
                 if m:
                     summary[m.group(1)] = float(m.group(2))
@@ -81,6 +82,8 @@ def main():
         print(f'  settled height (highest vertex) {summary.get("settled height", float("nan")):.7f} m, kinetic '
               f'energy then {summary.get("kinetic energy at the end of the deposition", float("nan")):.3g} J, '
               f'initial bonds {summary.get("initial bonds", float("nan")):.0f}')
+        print(f'  mean height of the cells: settled {summary.get("mean height", float("nan")):.7f} m, loaded '
+              f'{summary.get("loaded mean height", float("nan")):.7f} m')
         if breaks:
             ratios = [b[8] for b in breaks]
             print(f'  {len(breaks)} bonds lost: F/(C S) from {min(ratios):.7f} to {max(ratios):.4f}, '
