@@ -23,10 +23,11 @@ echo "example: outputs in $top/examples/grains (grain1.vtk, grains20.vtk, grains
 
 cd "$top/examples/diametral"
 mpirun -np 2 "$lmp" -in in.diametral -log log.diametral
-$py "$top/tools/plot_columns.py" force.txt force.png '1*1e3' 3 --xlabel "time (ms)" \
-  --ylabel "plate force (N)" --title "diametral compression, C_t = C_s = 1 MPa"
-$py "$top/tools/plot_columns.py" force.txt bonds.png '1*1e3' 4 5 --xlabel "time (ms)" \
+$py "$top/tools/plot_columns.py" force.txt force.png '2*1e6' 3 --xlabel "plate displacement (um)" \
+  --ylabel "plate force (N)" --title "diametral compression at 0.01 m/s, C_t = C_s = 1 MPa"
+$py "$top/tools/plot_columns.py" force.txt bonds.png '2*1e6' 4 5 --xlabel "plate displacement (um)" \
   --ylabel "bonds lost" --labels tension shear
+$py peak.py force.txt | tee peak.txt
 last=$(ls fragments.*.vtk | sort -t. -k2 -n | tail -n 1)
 $py "$top/tools/bcm_render.py" "$last" fragments.png --title "fragments ($last)"
-echo "example: outputs in $top/examples/diametral (force.txt, force.png, bonds.png, broken.txt, fragments.*.vtk)"
+echo "example: outputs in $top/examples/diametral (force.txt, peak.txt, force.png, bonds.png, broken.txt, fragments.*.vtk)"
