@@ -106,17 +106,32 @@ void BCMWalls::setup(int groupbit)
     if (w.style == STRESS && !(area(w) > 0.0)) error->all(FLERR, "Fix {} stress wall has no area", style);
   }
   // every cell starts on the side of each wall where the cells belong
-  for (const auto &w : walls) {
+  check_sides(groupbit, -1);
+}
+
+void BCMWalls::check_sides(int groupbit, bigint step) const
+{
+  if (walls.empty()) return;
+  std::vector<tagint> bad(walls.size(), MAXTAGINT), bad_all(walls.size());
+  for (std::size_t k = 0; k < walls.size(); k++) {
+    const Wall &w = walls[k];
     const Vec3 n = -w.side * Vec3::Unit(w.dim);
     const double offset = n.dot(w.position * Vec3::Unit(w.dim));
-    tagint bad = MAXTAGINT, bad_all;
     for (int i = 0; i < atom->nlocal; i++)
       if ((atom->mask[i] & groupbit) && n.dot(Vec3(atom->x[i][0], atom->x[i][1], atom->x[i][2])) < offset)
-        bad = std::min(bad, atom->tag[i]);
-    MPI_Allreduce(&bad, &bad_all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
-    if (bad_all != MAXTAGINT)
+        bad[k] = std::min(bad[k], atom->tag[i]);
+  }
+  MPI_Allreduce(bad.data(), bad_all.data(), int(walls.size()), MPI_LMP_TAGINT, MPI_MIN, world);
+  for (std::size_t k = 0; k < walls.size(); k++) {
+    if (bad_all[k] == MAXTAGINT) continue;
+    const Wall &w = walls[k];
+    if (step < 0)
       error->all(FLERR, "Fix {} wall {} at {}: cell {} starts on the wrong side of it", style, name(w), w.position,
-                 bad_all);
+                 bad_all[k]);
+    error->all(FLERR,
+               "Fix {} wall {} at {}: the centre of cell {} passed through it at step {} (it moved more than the "
+               "alert distance in one step): lower the time step, raise alert, or slow the wall",
+               style, name(w), w.position, bad_all[k], step);
   }
 }
 

@@ -48,6 +48,9 @@ class BCMWalls : protected Pointers {
   // the walls stand on non-periodic axes, in the box, lo below hi, with every cell of the
   // group on their inner side; the prescribed values are finite, stresses >= 0, areas > 0
   void setup(int groupbit);
+  // every cell of the group is on the side of each wall where the cells belong; step < 0: at
+  // the start of a run
+  void check_sides(int groupbit, bigint step) const;
 
   // the walls' bodies bodies[first + k] at the detection configuration of a step of h
   void predict(double h, double theta, int first, std::vector<bcm::SolverBody> &bodies,

@@ -427,6 +427,8 @@ void FixBCMNSCD::final_integrate()
     bonus.quat[0] = p.q.w(), bonus.quat[1] = p.q.x(), bonus.quat[2] = p.q.y(), bonus.quat[3] = p.q.z();
   }
   walls->correct(h, theta);
+  // a cell behind a wall is a step the detection missed: stop rather than go on with it
+  walls->check_sides(groupbit, update->ntimestep);
 }
 
 void FixBCMNSCD::post_run()

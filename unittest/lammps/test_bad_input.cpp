@@ -251,6 +251,9 @@ TEST_F(BadInput, WallsAndTimeStep)
        "wall zhi velocity -?nan is not a finite number"},
       {"nanstress", "fix nscd all bcm/nscd wall zhi stress 0.0006 v_bad", "f f f", nanvar,
        "wall zhi stress -?nan is not a finite number"},
+      // cells thrown at a wall 1e4 times faster than the detection can follow
+      {"through", "fix nscd all bcm/nscd wall zlo fixed -0.0006", "f f f", "velocity all set 0 0 -1e3\n",
+       "wall zlo at -0.0006: the centre of cell [0-9]+ passed through it at step 1"},
       {"dt0", "fix nscd all bcm/nscd", "f f f", "", "needs a positive time step, got timestep 0", "0"},
       {"dtneg", "fix nscd all bcm/nscd", "f f f", "", "needs a positive time step, got timestep -1e-06", "-1e-6"},
   };
