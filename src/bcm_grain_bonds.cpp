@@ -14,19 +14,13 @@
 #include "fix.h"
 #include "lammps.h"
 
+#include "core/union_find.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
 using namespace LAMMPS_NS;
-
-namespace {
-int find(std::vector<int> &parent, int i)
-{
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-}    // namespace
 
 BCMGrainBonds::BCMGrainBonds(LAMMPS *lmp_, Fix *fix_) : lmp(lmp_), fix(fix_), active(false) {}
 
@@ -96,7 +90,7 @@ std::vector<BCMGrainBonds::Bond> BCMGrainBonds::held(const std::vector<char> &us
     const int j = lmp->domain->closest_image(i, j0);
     known.push_back({tag[i] < tag[j] ? i : j, tag[i] < tag[j] ? j : i, type, i < nlocal});
     degree[i]++, degree[j]++;
-    parent[find(parent, j)] = find(parent, i);
+    parent[bcm::find_root(parent, j)] = bcm::find_root(parent, i);
   };
   for (int i = 0; i < nall; i++) {
     if (atom->body[i] < 0) continue;
@@ -111,13 +105,13 @@ std::vector<BCMGrainBonds::Bond> BCMGrainBonds::held(const std::vector<char> &us
   // it has an owned or a used cell
   std::vector<char> held_root(nall, 0), incomplete_root(nall, 0);
   for (int i = 0; i < nall; i++) {
-    const int r = find(parent, i);
+    const int r = bcm::find_root(parent, i);
     const int nbonds = i < nlocal ? atom->nspecial[i][0] : ghost_nbonds[i - nlocal];
     if (atom->map(tag[i]) == i && (incomplete[i] || degree[i] != nbonds)) incomplete_root[r] = 1;
     if (i < nlocal || used[i]) held_root[r] = 1;
   }
   for (int i = 0; i < nall; i++) {
-    const int r = find(parent, i);
+    const int r = bcm::find_root(parent, i);
     if (held_root[r] && incomplete_root[r])
       lmp->error->one(FLERR,
                       "Fix bcm/nscd: the bonded cells of cell {} are not all within the ghost cutoff of rank {}; "
@@ -126,7 +120,7 @@ std::vector<BCMGrainBonds::Bond> BCMGrainBonds::held(const std::vector<char> &us
   }
   std::vector<Bond> mine;
   for (const Bond &b : known)
-    if (held_root[find(parent, b.a)]) mine.push_back(b);
+    if (held_root[bcm::find_root(parent, b.a)]) mine.push_back(b);
   return mine;
 }
 

@@ -9,11 +9,11 @@
 
 #include "atom.h"
 #include "bcm_walls.h"
-
-#include "core/body_blocks.h"
 #include "comm.h"
 #include "fix.h"
 #include "lammps.h"
+
+#include "core/body_blocks.h"
 
 #include <algorithm>
 

@@ -184,14 +184,14 @@ double BondBCM::single(int, double, int, int, double &fforce)
 BondBCM::PointLaw BondBCM::point_law(int type, double area, int npoints, double h) const
 {
   PointLaw p;
-  if (law[type] == ELASTIC) p.law = bcm::SolverContact::ELASTIC;
+  if (elastic(type)) p.law = bcm::SolverContact::ELASTIC;
   else if (!breakable[type]) p.law = bcm::SolverContact::GLUED;
   else p.law = law[type] == TRESCA ? bcm::SolverContact::TRESCA : bcm::SolverContact::MOHR;
   p.cap_n = ct[type] * area / npoints * h;
   p.cap_t = cs[type] * area / npoints * h;
   const double s = area / npoints;
-  const double ct_point = 1.0 / (tangential_stiffness(type) * s * h * h);
-  p.compliance = bcm::Vec3(ct_point, ct_point, 1.0 / (normal_stiffness(type) * s * h * h));
+  const double tangential = 1.0 / (tangential_stiffness(type) * s * h * h);
+  p.compliance = bcm::Vec3(tangential, tangential, 1.0 / (normal_stiffness(type) * s * h * h));
   return p;
 }
 

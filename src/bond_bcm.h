@@ -55,6 +55,8 @@ class BondBCM : public Bond {
     bcm::Vec3 compliance;     // (t, s, n), of the elastic law: 1 / (k s h^2), s = area / npoints
   };
   PointLaw point_law(int type, double area, int npoints, double h) const;
+  // bonds of type `type` are elastic (solved with their grain's block), not rigid
+  bool elastic(int type) const { return law[type] == ELASTIC; }
   // the failure mode of a face from its force: normal fn (> 0 compression), tangential ft;
   // `capped`: a point hit its cap (mohr: slipped or opened)
   int failure(int type, double area, double fn, double ft, bool capped) const;

@@ -319,11 +319,12 @@ bcm::NlgsResult FixBCMNSCD::solve()
   for (auto &c : contacts)
     if (c.law == bcm::SolverContact::ELASTIC) c.compliance *= exchange->multiplicity(c.b);
 
-  // the order of points is that of their (tag, tag) pairs, not of local indices: the same
-  // physics whatever the atom order (sorting, restarts)
   blocks.build(contacts, bodies);
   exchange->set_blocks(blocks);
   bcm::prepare_points(contacts, bodies, &blocks, settings.regularize);
+
+  // the order of points is that of their (tag, tag) pairs, not of local indices: the same
+  // physics whatever the atom order (sorting, restarts)
   std::vector<std::pair<tagint, tagint>> keys(contacts.size());
   for (std::size_t k = 0; k < contacts.size(); k++) {
     const auto &c = contacts[k];
@@ -375,7 +376,7 @@ void FixBCMNSCD::break_bonds()
     const double k = c.law == bcm::SolverContact::ELASTIC ? exchange->multiplicity(c.b) : 1.0;
     force[c.bond] += k * c.frame.transpose() * c.r / h;
     capped[c.bond] |= c.capped;
-    if (c.law == bcm::SolverContact::ELASTIC) stored[c.bond] += 0.5 * k * c.r.dot(c.compliance.cwiseProduct(c.r));
+    stored[c.bond] += k * bcm::stored_energy(c);
   }
   std::vector<BondBCM::Broken> mine;
   double released = 0.0, released_all;
@@ -410,8 +411,7 @@ void FixBCMNSCD::store_history()
     // an elastic bond point needs no history: its spring's state is the faces' opening
     if (c.r.squaredNorm() == 0.0 || c.law == bcm::SolverContact::ELASTIC) continue;
     const int own = point_info[k].owner;
-    const Vec3 bp = qm[own].conjugate() * (xm[c.b] + c.rb - xm[own]);
-    history->add(own, point_info[k].partner, bp, c.frame.transpose() * c.r / h);
+    history->add(own, point_info[k].partner, body_point(own, c), c.frame.transpose() * c.r / h);
   }
 }
 

@@ -120,6 +120,8 @@ class FixBCMNSCD : public Fix {
   void add_bond_points(const bcm::BondFace &face, int owner_local, tagint other, const BondInfo &bi);
   bool bonded(int i, tagint t) const;
   const bcm::ConvexBody &shape(int i);
+  bcm::Vec3 body_point(int own, const bcm::SolverContact &c) const;
+  bcm::Vec3 warm_start(int own, tagint other, const bcm::SolverContact &c) const;
   bcm::NlgsResult solve();
   void store_velocities();
   void break_bonds();

@@ -70,7 +70,7 @@ void FixBCMNSCD::energy_end()
     const Vec3 vb = 0.5 * (v_start[c.b] + bodies[c.b].v), wb = 0.5 * (w_start[c.b] + bodies[c.b].w);
     const Vec3 u = c.frame * ((vb + wb.cross(c.rb)) - (va + wa.cross(c.ra)));
     e[4] += c.r.dot(u);
-    if (c.law == bcm::SolverContact::ELASTIC) e[5] += 0.5 * c.r.dot(c.compliance.cwiseProduct(c.r));
+    e[5] += bcm::stored_energy(c);
     // a wall that moves by its prescribed velocity works on the cell it pushes
     if (wall && (*walls)[c.a - nall].style != BCMWalls::STRESS) e[3] += va.dot(c.frame.transpose() * c.r);
   }

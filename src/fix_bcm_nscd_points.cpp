@@ -42,6 +42,20 @@ const bcm::ConvexBody &FixBCMNSCD::shape(int i)
   return shapes[i];
 }
 
+// point c's surface point on body b, in the body frame of cell `own`: where its history is kept
+Vec3 FixBCMNSCD::body_point(int own, const bcm::SolverContact &c) const
+{
+  return qm[own].conjugate() * (xm[c.b] + c.rb - xm[own]);
+}
+
+// the warm start of point c (local impulse) from the history of owned cell `own`: the last force
+// of the same partner within a tenth of the cell radius
+Vec3 FixBCMNSCD::warm_start(int own, tagint other, const bcm::SolverContact &c) const
+{
+  const double r = atom->radius[own];
+  return c.frame * (update->dt * history->find(own, other, body_point(own, c), 0.01 * r * r));
+}
+
 void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int own, tagint other, double mu)
 {
   const double h = update->dt;
@@ -59,10 +73,7 @@ void FixBCMNSCD::add_contacts(int a, int b, const bcm::ContactManifold &m, int o
     c.mu = mu;
     c.shift = std::max(0.0, m.points[k].gap) / h;
     c.W.setZero();
-    // warm start from the owner's history: same partner, point within a tenth of the cell size
-    const Vec3 body_point = qm[own].conjugate() * (xm[b] + c.rb - xm[own]);
-    const double r = atom->radius[own];
-    c.r = frame * (h * history->find(own, other, body_point, 0.01 * r * r));
+    c.r = warm_start(own, other, c);
     contacts.push_back(c);
     point_info.push_back({m.points[k].gap, own, other});
   }
@@ -97,9 +108,7 @@ void FixBCMNSCD::add_bond_points(const bcm::BondFace &face, int own, tagint othe
       c.cap_t = law.cap_t;
       // an opened face closes by a fraction of its gap per step; an overlap is not pushed apart
       c.shift = BOND_DRIFT_GAIN * std::max(0.0, m.points[k].gap) / h;
-      const Vec3 body_point = qm[own].conjugate() * (xm[bi.b] + c.rb - xm[own]);
-      const double r = atom->radius[own];
-      c.r = frame * (h * history->find(own, other, body_point, 0.01 * r * r));
+      c.r = warm_start(own, other, c);
     }
     contacts.push_back(c);
     point_info.push_back({m.points[k].gap, own, other});
@@ -180,7 +189,7 @@ void FixBCMNSCD::detect_bonds()
     const int a = hb.a, b = hb.b;
     if (atom->body[a] < 0 || atom->body[b] < 0) continue;
     // a rigid bond law is solved point by point, once, by the rank that stores the bond
-    if (!hb.decided && bond->point_law(hb.type, 1.0, 1, 1.0).law != bcm::SolverContact::ELASTIC) continue;
+    if (!hb.decided && !bond->elastic(hb.type)) continue;
     int fa, fb;
     cells->shared_face(a, b, fa, fb);
     const bcm::BondFace face = bcm::bond_face(shape(a), fa, shape(b), fb);

@@ -2,6 +2,7 @@
 #include "core/body_blocks.h"
 
 #include "core/delassus.h"
+#include "core/union_find.h"
 
 #include <numeric>
 
@@ -31,10 +32,14 @@ Eigen::Matrix<double, 6, 6> inverse_mass(const SolverBody &b)
   return m;
 }
 
-int find(std::vector<int> &parent, int i)
+// add a block's velocity change dv (6 per cell) to its cells
+void add_to_cells(const std::vector<int> &cells, const Eigen::VectorXd &dv, std::vector<SolverBody> &bodies)
 {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
+  for (int k = 0; k < int(cells.size()); k++) {
+    SolverBody &m = bodies[cells[k]];
+    m.v += dv.segment<3>(6 * k);
+    m.w += dv.segment<3>(6 * k + 3);
+  }
 }
 
 }    // namespace
@@ -46,7 +51,7 @@ void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vect
   std::iota(parent.begin(), parent.end(), 0);
   for (const auto &c : points) {
     if (c.law != SolverContact::ELASTIC) continue;
-    const int x = find(parent, c.a), y = find(parent, c.b);
+    const int x = find_root(parent, c.a), y = find_root(parent, c.b);
     if (x == y) continue;
     parent[y] = x;
     count[x] += count[y];
@@ -57,7 +62,7 @@ void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vect
   std::vector<int> root_block(nb, -1);
   for (const auto &c : points) {
     if (c.law != SolverContact::ELASTIC) continue;
-    const int r = find(parent, c.a);
+    const int r = find_root(parent, c.a);
     if (count[r] > MAX_CELLS) continue;
     if (root_block[r] < 0) root_block[r] = int(blocks.size()), blocks.emplace_back();
     for (int body : {c.a, c.b})
@@ -124,13 +129,7 @@ void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vect
       self.w += self.inv_inertia * g.tail<3>();
       continue;
     }
-    const Block &blk = blocks[bl];
-    const Eigen::VectorXd dv = blk.Kinv.middleCols<6>(6 * slot[body]) * g;
-    for (int k = 0; k < int(blk.cells.size()); k++) {
-      SolverBody &m = bodies[blk.cells[k]];
-      m.v += dv.segment<3>(6 * k);
-      m.w += dv.segment<3>(6 * k + 3);
-    }
+    add_to_cells(blocks[bl].cells, blocks[bl].Kinv.middleCols<6>(6 * slot[body]) * g, bodies);
   }
 }
 
@@ -145,12 +144,7 @@ void BodyBlocks::settle(const std::vector<SolverContact> &points, std::vector<So
       rhs.segment<6>(6 * slot[c.a]) += side_map(c, false) * f;
       rhs.segment<6>(6 * slot[c.b]) += side_map(c, true) * f;
     }
-    const Eigen::VectorXd dv = blk.Kinv * rhs;
-    for (int k = 0; k < int(blk.cells.size()); k++) {
-      SolverBody &m = bodies[blk.cells[k]];
-      m.v += dv.segment<3>(6 * k);
-      m.w += dv.segment<3>(6 * k + 3);
-    }
+    add_to_cells(blk.cells, blk.Kinv * rhs, bodies);
   }
 }
 
@@ -180,5 +174,4 @@ void prepare_points(std::vector<SolverContact> &points, const std::vector<Solver
     c.Winv = c.W.inverse();
   }
 }
-
 }    // namespace bcm

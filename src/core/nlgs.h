@@ -58,6 +58,12 @@ struct QuadNorm {
 // carries (almost) nothing, e.g. cells falling together, would never pass the relative test.
 QuadNorm quad_norm(const QuadSums &s, double tol, double wr_floor = 0.0, double wrr_floor = 0.0);
 
+// the elastic energy an ELASTIC point stores, r . C r / 2 (zero for the other laws)
+inline double stored_energy(const SolverContact &c)
+{
+  return c.law == SolverContact::ELASTIC ? 0.5 * c.r.dot(c.compliance.cwiseProduct(c.r)) : 0.0;
+}
+
 // relative velocity of b with respect to a at the contact, local coordinates
 Vec3 relative_velocity(const SolverContact &c, const std::vector<SolverBody> &bodies);
 
