@@ -84,6 +84,10 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
       s.nlgs.relax = utils::numeric(FLERR, value(), false, lmp);
       if (!(s.nlgs.relax > 0.0 && s.nlgs.relax <= 1.0))
         error->all(FLERR, "Fix bcm/nscd relax must be in (0, 1], got {}", s.nlgs.relax);
+    } else if (key == "groups") {
+      s.nlgs.group_inner = utils::inumeric(FLERR, value(), false, lmp);
+      if (s.nlgs.group_inner < 0)
+        error->all(FLERR, "Fix bcm/nscd groups must be 0 (off) or a number of iterations, got {}", s.nlgs.group_inner);
     } else if (key == "order") {
       const std::string o = value();
       if (o == "forward") s.nlgs.order = bcm::SweepOrder::forward;

@@ -97,21 +97,19 @@ void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vect
   }
 }
 
-Mat3 BodyBlocks::delassus(const SolverContact &c, const std::vector<SolverBody> &bodies) const
+Mat3 BodyBlocks::coupling(const SolverContact &ci, const SolverContact &cj, const std::vector<SolverBody> &bodies) const
 {
-  const int ba = block_of(c.a), bb = block_of(c.b);
-  const Mat63 ha = side_map(c, false), hb = side_map(c, true);
-  auto own = [&](int body, const Mat63 &h) -> Mat3 {
-    const int bl = block_of(body);
-    if (bl < 0) return h.transpose() * inverse_mass(bodies[body]) * h;
-    const int r = 6 * slot[body];
-    return h.transpose() * blocks[bl].Kinv.block<6, 6>(r, r) * h;
-  };
-  Mat3 W = own(c.a, ha) + own(c.b, hb);
-  if (ba >= 0 && ba == bb) {
-    const Eigen::Matrix<double, 6, 6> cross = blocks[ba].Kinv.block<6, 6>(6 * slot[c.a], 6 * slot[c.b]);
-    W += ha.transpose() * cross * hb + hb.transpose() * cross.transpose() * ha;
-  }
+  Mat3 W = Mat3::Zero();
+  for (int s = 0; s < 2; s++)
+    for (int t = 0; t < 2; t++) {
+      const int x = s ? ci.b : ci.a, y = t ? cj.b : cj.a;
+      const int bx = block_of(x);
+      Eigen::Matrix<double, 6, 6> response;
+      if (bx >= 0 && bx == block_of(y)) response = blocks[bx].Kinv.block<6, 6>(6 * slot[x], 6 * slot[y]);
+      else if (bx < 0 && x == y) response = inverse_mass(bodies[x]);
+      else continue;
+      W += side_map(ci, s == 1).transpose() * response * side_map(cj, t == 1);
+    }
   return W;
 }
 

@@ -33,7 +33,10 @@ class BodyBlocks {
   bool touches(const SolverContact &c) const { return block_of(c.a) >= 0 || block_of(c.b) >= 0; }
 
   // the 3x3 Delassus block of point c, the blocks' elasticity included
-  Mat3 delassus(const SolverContact &c, const std::vector<SolverBody> &bodies) const;
+  Mat3 delassus(const SolverContact &c, const std::vector<SolverBody> &bodies) const { return coupling(c, c, bodies); }
+  // the relative velocity at point ci per unit impulse at point cj, H_i^T M^-1 H_j (a cell
+  // outside a block, a wall: its own inverse mass)
+  Mat3 coupling(const SolverContact &ci, const SolverContact &cj, const std::vector<SolverBody> &bodies) const;
   // impulse change dr (local) at point c: velocities of every cell of the blocks it touches,
   // the applied impulse of its two bodies (dp, dl)
   void apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies) const;

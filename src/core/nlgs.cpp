@@ -39,32 +39,50 @@ void add_update(QuadSums &q, const Mat3 &W, const Vec3 &r0, const Vec3 &r)
   q.dur += rbar.dot(du);
 }
 
+Vec3 solve_point(SolverContact &c, Vec3 b)
+{
+  b.z() += c.shift;
+  Vec3 r;
+  if (c.law == SolverContact::COULOMB) c.status = signorini_coulomb(c.W, c.Winv, b, c.mu, r);
+  else if (c.law == SolverContact::ELASTIC) r = -(c.Winv * (b + c.bias)), c.capped = false;
+  else if (c.law == SolverContact::GLUED) r = -(c.Winv * b), c.capped = false;
+  else if (c.law == SolverContact::TRESCA)
+    c.capped = cohesive_tresca(c.W, c.Winv, b, c.cap_n, c.cap_t, r) != BondStatus::glued;
+  else c.capped = !cohesive_mohr_coulomb(c.W, c.Winv, b, c.cap_n, c.cap_t, r);
+  return r;
+}
+
+void apply_point_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies, const BodyBlocks *blocks)
+{
+  if (dr.squaredNorm() == 0.0) return;
+  if (blocks && blocks->touches(c)) blocks->apply_impulse(c, dr, bodies);
+  else apply_impulse(c, dr, bodies);
+}
+
+void add_point_update(QuadSums &q, const SolverContact &c, const Vec3 &r0)
+{
+  // an open contact that stays open does not count
+  if (c.r.squaredNorm() > 0.0 || r0.squaredNorm() > 0.0 || c.law != SolverContact::COULOMB) add_update(q, c.W, r0, c.r);
+}
+
+void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks,
+                  QuadSums &q)
+{
+  // b = U - W r: the velocity this point would have without its own impulse
+  Vec3 r = solve_point(c, relative_velocity(c, bodies) - c.W * c.r);
+  if (relax != 1.0) r = relax * r + (1.0 - relax) * c.r;
+  const Vec3 r0 = c.r;
+  c.r = r;
+  add_point_update(q, c, r0);
+  apply_point_impulse(c, r - r0, bodies, blocks);
+}
+
 QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &order, std::vector<SolverBody> &bodies,
                double relax, const BodyBlocks *blocks)
 {
   QuadSums q;
-  for (int k : order) {
-    SolverContact &c = contacts[k];
-    if (blocks && blocks->solves(c)) continue;
-    // b = U - W r: the velocity this point would have without its own impulse
-    Vec3 b = relative_velocity(c, bodies) - c.W * c.r;
-    b.z() += c.shift;
-    Vec3 r;
-    if (c.law == SolverContact::COULOMB) c.status = signorini_coulomb(c.W, c.Winv, b, c.mu, r);
-    else if (c.law == SolverContact::ELASTIC) r = -(c.Winv * (b + c.bias)), c.capped = false;
-    else if (c.law == SolverContact::GLUED) r = -(c.Winv * b), c.capped = false;
-    else if (c.law == SolverContact::TRESCA)
-      c.capped = cohesive_tresca(c.W, c.Winv, b, c.cap_n, c.cap_t, r) != BondStatus::glued;
-    else c.capped = !cohesive_mohr_coulomb(c.W, c.Winv, b, c.cap_n, c.cap_t, r);
-    if (relax != 1.0) r = relax * r + (1.0 - relax) * c.r;
-    const Vec3 dr = r - c.r;
-    if (r.squaredNorm() > 0.0 || c.r.squaredNorm() > 0.0 || c.law != SolverContact::COULOMB) add_update(q, c.W, c.r, r);
-    if (dr.squaredNorm() > 0.0) {
-      if (blocks && blocks->touches(c)) blocks->apply_impulse(c, dr, bodies);
-      else apply_impulse(c, dr, bodies);
-    }
-    c.r = r;
-  }
+  for (int k : order)
+    if (!(blocks && blocks->solves(contacts[k]))) update_point(contacts[k], bodies, relax, blocks, q);
   return q;
 }
 

@@ -20,12 +20,12 @@ struct SolverBody {
 };
 
 struct SolverContact {
-  int a, b;                 // bodies; the normal points from a to b
+  int a = 0, b = 0;         // bodies; the normal points from a to b
   Mat3 frame;               // rows t, s, n
   Vec3 ra, rb;              // lever arms from the bodies' centres of mass
   Mat3 W, Winv;             // Delassus block and its inverse
-  double mu;                // Coulomb friction
-  double shift;             // added to U_n: max(0, g)/h for a contact, the gap closes at most within the step (IQS)
+  double mu = 0.0;          // Coulomb friction
+  double shift = 0.0;       // added to U_n: max(0, g)/h for a contact, the gap closes at most within the step (IQS)
   Vec3 r = Vec3::Zero();    // impulse on b, local (t, s, n)
   ContactStatus status = ContactStatus::open;
   // an intact bond point: ELASTIC, a stiff spring U + C r + bias = 0 (C the diagonal compliance in
@@ -74,6 +74,21 @@ void apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBod
 void add_update(QuadSums &q, const Mat3 &W, const Vec3 &r0, const Vec3 &r);
 
 class BodyBlocks;
+
+// the impulse point c's law gives for b = U - W r, the velocity it would have without its own
+// impulse (its shift is added here); sets c's status or capped flag, not c.r
+Vec3 solve_point(SolverContact &c, Vec3 b);
+
+// apply impulse change dr of point c to its bodies, through the blocks it touches (may be null)
+void apply_point_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies, const BodyBlocks *blocks);
+
+// the Quad sums of point c's update from r0 to c.r (an open contact staying open adds nothing)
+void add_point_update(QuadSums &q, const SolverContact &c, const Vec3 &r0);
+
+// one Gauss-Seidel update of point c: solve, apply the impulse change to its bodies (through
+// the blocks it touches), add to the Quad sums
+void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks,
+                  QuadSums &q);
 
 // one sweep over contacts in `order`; returns the Quad sums of its updates. With `blocks`, the
 // points that touch a block move its cells together and its elastic points are solved with it

@@ -2,20 +2,12 @@
 #include "core/nlgs_solver.h"
 
 #include "core/body_blocks.h"
+#include "core/contact_groups.h"
 #include "core/random.h"
 
 #include <utility>
 
 namespace bcm {
-namespace {
-
-void apply(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies, const BodyBlocks *blocks)
-{
-  if (blocks && blocks->touches(c)) blocks->apply_impulse(c, dr, bodies);
-  else apply_impulse(c, dr, bodies);
-}
-
-}    // namespace
 
 void apply_warm_start(std::vector<SolverContact> &contacts, std::vector<SolverBody> &bodies, RankExchange &exchange,
                       const BodyBlocks *blocks)
@@ -23,7 +15,7 @@ void apply_warm_start(std::vector<SolverContact> &contacts, std::vector<SolverBo
   exchange.begin_sweep(bodies);
   if (blocks) blocks->settle(contacts, bodies);
   for (const auto &c : contacts)
-    if (c.r.squaredNorm() > 0.0 && !(blocks && blocks->solves(c))) apply(c, c.r, bodies, blocks);
+    if (c.r.squaredNorm() > 0.0 && !(blocks && blocks->solves(c))) apply_point_impulse(c, c.r, bodies, blocks);
   exchange.end_sweep(bodies);
 }
 
@@ -41,6 +33,9 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     if (!(blocks && blocks->solves(contacts[k]))) swept.push_back(k);
   const std::vector<int> backward(swept.rbegin(), swept.rend());
   std::vector<int> shuffled = swept;
+  ContactGroups groups;
+  std::vector<int> group_order;
+  if (opt.group_inner > 0) groups.build(contacts, swept, bodies, blocks);
 
   while (!res.converged && res.sweeps < opt.max_sweeps) {
     const std::vector<int> *ord = &swept;
@@ -50,7 +45,13 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       ord = &shuffled;
     }
     exchange.begin_sweep(bodies);
-    const QuadSums q = sweep(contacts, *ord, bodies, opt.relax, blocks);
+    QuadSums q;
+    if (opt.group_inner > 0) {
+      groups.order(*ord, group_order);
+      q = groups.sweep(contacts, group_order, bodies, opt.relax, blocks, opt.group_inner, opt.group_tol);
+    } else {
+      q = sweep(contacts, *ord, bodies, opt.relax, blocks);
+    }
     exchange.end_sweep(bodies);
     res.sweeps++;
     if (res.sweeps % opt.check_every == 0 || res.sweeps == opt.max_sweeps) {

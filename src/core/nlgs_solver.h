@@ -22,6 +22,10 @@ struct NlgsOptions {
   SweepOrder order = SweepOrder::alternate;
   std::uint64_t seed = 12345;        // random order: the stream (seed, stream_index)
   std::uint64_t stream_index = 0;    // e.g. the time step
+  // points between the same two bodies or blocks solved together (core/contact_groups.h), at
+  // most group_inner iterations each per sweep (0: point by point), to group_tol of their impulses
+  int group_inner = 0;
+  double group_tol = 1.0e-3;
   // floors of |W R| and W R . R in the Quad norm: the contact set carrying (almost) nothing
   // converges too
   double wr_floor = 0.0, wrr_floor = 0.0;

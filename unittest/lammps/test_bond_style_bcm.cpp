@@ -233,56 +233,60 @@ TEST_F(BondBCMTest, GrainBetweenPlatesBreaksAtAForceProportionalToCt)
 // bonds here and feed energy in.
 TEST_F(BondBCMTest, DensePileHoldsItsBondsAndClosesItsEnergy)
 {
-  const std::string log = prefix + "pile_broken.txt", steps = prefix + "pile_steps.txt";
-  run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
-      "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
-      "region box block 0 0.0025 0 0.0025 0 0.005\n"
-      "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
-      "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
-      "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
-      "spacing 0.00125\n"
-      "bond_style bcm log " + log + "\nbond_coeff 1 1e6 1e6\ncompute cb all bcm/bonds\n"
-      "fix g all gravity 9.81 vector 0 0 -1\n"
-      "fix nscd all bcm/nscd mu 0.4 tol 1e-4 order random wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 "
-      "wall ylo fixed 0 wall yhi fixed 0.0025\n"
-      "timestep 2e-5\n"
-      // five walls: the energy account starts at 8 + 15 + 1
-      "variable unconverged equal f_nscd[5]\nvariable external equal f_nscd[25]\n"
-      "variable dissipated equal f_nscd[27]\nvariable residual equal f_nscd[28]\n"
-      "fix steps all print 1 \"$(step) ${unconverged} ${external} ${dissipated} ${residual}\" file " + steps +
-      " screen no\n"
-      "thermo 100\nrun 900 post no\nunfix steps");
-  EXPECT_EQ(eq("c_cb[3]") + eq("c_cb[4]"), 0.0) << "bonds lost under loads below 1e-3 C_t";
-  EXPECT_GT(eq("c_cb[2]"), 200.0);
-  if (me != 0) return;
-  std::ifstream in(steps);
-  std::string line;
-  double prev_unconverged = 0.0, prev_dissipated = 0.0, work = 0.0, worst_residual = 0.0, worst_drop = 0.0;
-  int nsteps = 0, unconverged = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    long step;
-    double count, external, dissipated, residual;
-    std::istringstream(line) >> step >> count >> external >> dissipated >> residual;
-    nsteps++;
-    if (count > prev_unconverged) unconverged++;
-    work = std::max(work, std::fabs(external));
-    worst_residual = std::max(worst_residual, std::fabs(residual));
-    worst_drop = std::max(worst_drop, prev_dissipated - dissipated);
-    prev_unconverged = count, prev_dissipated = dissipated;
+  // the points swept one by one (in random order), and solved in groups per pair of grains
+  for (const std::string solver : {"order random", "order forward groups 20"}) {
+    SCOPED_TRACE(solver);
+    const std::string log = prefix + "pile_broken.txt", steps = prefix + "pile_steps.txt";
+    run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
+        "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
+        "region box block 0 0.0025 0 0.0025 0 0.005\n"
+        "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
+        "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
+        "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
+        "spacing 0.00125\n"
+        "bond_style bcm log " + log + "\nbond_coeff 1 1e6 1e6\ncompute cb all bcm/bonds\n"
+        "fix g all gravity 9.81 vector 0 0 -1\n"
+        "fix nscd all bcm/nscd mu 0.4 tol 1e-4 " + solver + " wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 "
+        "wall ylo fixed 0 wall yhi fixed 0.0025\n"
+        "timestep 2e-5\n"
+        // five walls: the energy account starts at 8 + 15 + 1
+        "variable unconverged equal f_nscd[5]\nvariable external equal f_nscd[25]\n"
+        "variable dissipated equal f_nscd[27]\nvariable residual equal f_nscd[28]\n"
+        "fix steps all print 1 \"$(step) ${unconverged} ${external} ${dissipated} ${residual}\" file " + steps +
+        " screen no\n"
+        "thermo 100\nrun 900 post no\nunfix steps");
+    EXPECT_EQ(eq("c_cb[3]") + eq("c_cb[4]"), 0.0) << "bonds lost under loads below 1e-3 C_t";
+    EXPECT_GT(eq("c_cb[2]"), 200.0);
+    if (me != 0) continue;
+    std::ifstream in(steps);
+    std::string line;
+    double prev_unconverged = 0.0, prev_dissipated = 0.0, work = 0.0, worst_residual = 0.0, worst_drop = 0.0;
+    int nsteps = 0, unconverged = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      long step;
+      double count, external, dissipated, residual;
+      std::istringstream(line) >> step >> count >> external >> dissipated >> residual;
+      nsteps++;
+      if (count > prev_unconverged) unconverged++;
+      work = std::max(work, std::fabs(external));
+      worst_residual = std::max(worst_residual, std::fabs(residual));
+      worst_drop = std::max(worst_drop, prev_dissipated - dissipated);
+      prev_unconverged = count, prev_dissipated = dissipated;
+    }
+    ASSERT_EQ(nsteps, 901);    // the setup step, then 900
+    ASSERT_GT(work, 0.0);
+    std::fprintf(stderr, "[ pile, %s ] %d of %d steps unconverged; energy residual %.3g, largest fall of the dissipation "
+                 "%.3g, of a work %.3g\n", solver.c_str(), unconverged, nsteps, worst_residual, worst_drop, work);
+    EXPECT_LE(unconverged, nsteps / 100);
+    EXPECT_LT(worst_residual, 1e-9 * work);
+    EXPECT_LT(worst_drop, 1e-4 * work);
+    std::ifstream b(log);
+    int breaks = 0;
+    while (std::getline(b, line))
+      if (!line.empty() && line[0] != '#') breaks++;
+    EXPECT_EQ(breaks, 0);
   }
-  ASSERT_EQ(nsteps, 901);    // the setup step, then 900
-  ASSERT_GT(work, 0.0);
-  std::fprintf(stderr, "[ pile ] %d of %d steps unconverged; energy residual %.3g, largest fall of the dissipation "
-               "%.3g, of a work %.3g\n", unconverged, nsteps, worst_residual, worst_drop, work);
-  EXPECT_LE(unconverged, nsteps / 100);
-  EXPECT_LT(worst_residual, 1e-9 * work);
-  EXPECT_LT(worst_drop, 1e-4 * work);
-  std::ifstream b(log);
-  int breaks = 0;
-  while (std::getline(b, line))
-    if (!line.empty() && line[0] != '#') breaks++;
-  EXPECT_EQ(breaks, 0);
 }
 
 TEST_F(BondBCMTest, Errors)

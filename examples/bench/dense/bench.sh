@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Dense packing of breakable glued grains (in.dense): the whole protocol (deposition, then a
-# lid raised to 0.05 C_t) on 1, 2 and 4 MPI ranks, then the rigid-bond solver (law tresca, the
-# bonds swept point by point) against the elastic blocks on the same slice of the deposition on
-# one rank. Prints summarize.py's numbers and fix bcm/nscd's timings per run.
+# lid raised to 0.05 C_t) on 1, 2 and 4 MPI ranks; then, on one rank, the contact points swept
+# one by one against solved in groups on the same first steps of the loading (in.load, from
+# the 1-rank deposited sample), and the rigid-bond solver (law tresca, the bonds swept point by
+# point) against the elastic blocks on the same slice of the deposition. Prints summarize.py's
+# numbers and fix bcm/nscd's timings per run.
 #   examples/bench/dense/bench.sh [lmp] [ranks...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -16,6 +18,18 @@ for np in $ranks; do
   mpirun -np "$np" "$lmp" -in in.dense -var out "np$np" -log "np$np/log.lammps" -screen none
   python3 summarize.py "np$np"
   timing "np$np/log.lammps"
+done
+first=$(echo $ranks | awk '{print $1}')
+for solver in "order random" "order forward groups 20"; do
+  name=load_$(echo "$solver" | tr ' ' '_')
+  rm -rf "$name" && mkdir -p "$name"
+  "$lmp" -in in.load -var sample "np$first/deposited.restart" -var out "$name" -var solver "$solver" \
+    -log "$name/log.lammps" -screen none
+  echo "== the first 200 steps of the loading, $solver, 1 rank"
+  timing "$name/log.lammps" | head -1
+  awk '!/^#/ && NR > 2 {n++; s[n] = $2; if ($2 >= 1000) u++} END {asort(s);
+    printf "    %d steps, %d not converged, sweeps median %d, 99th percentile %d\n", n, u, s[int(n/2)], s[int(0.99*n)]}' \
+    "$name/steps.txt"
 done
 slice=1500
 for law in elastic tresca; do

@@ -1,0 +1,53 @@
+/* BCM core: the contact points between the same two bodies (or blocks of cells) solved together
+   inside a Gauss-Seidel sweep (doc/Howto_bcm.rst, "Solver"). Two stiff grains touching face to
+   face do so through several points whose impulses are almost indeterminate; point by point,
+   the sweeps share the load between them very slowly. A group keeps the exact coupling
+   W_ij = H_i^T M^-1 H_j of its points (through the blocks' K^-1) and iterates on it alone, a
+   small dense problem with no body update, before its impulse changes are applied to the bodies
+   at once. A group of one point is the plain point update. */
+#ifndef BCM_CORE_CONTACT_GROUPS_H
+#define BCM_CORE_CONTACT_GROUPS_H
+
+#include "core/nlgs.h"
+
+#include <vector>
+
+namespace bcm {
+
+class ContactGroups {
+ public:
+  // larger groups are only swept within (the direct solve of a group costs (3 m)^3)
+  static constexpr int MAX_DIRECT = 16;
+
+  // group the points of `swept` by the pair of blocks (a cell outside a block, a wall: itself)
+  // that they join; blocks may be null
+  void build(const std::vector<SolverContact> &points, const std::vector<int> &swept,
+             const std::vector<SolverBody> &bodies, const BodyBlocks *blocks);
+
+  int ngroups() const { return int(groups.size()); }
+  int group_of(int point) const { return group[point]; }
+  int size(int g) const { return int(groups[g].points.size()); }
+
+  // the groups in the order of their first point in `point_order`
+  void order(const std::vector<int> &point_order, std::vector<int> &group_order) const;
+
+  // one sweep over the groups in `group_order`: each group iterates on its own points at most
+  // `inner` times, until the change of an iteration is below inner_tol of its impulses
+  QuadSums sweep(std::vector<SolverContact> &points, const std::vector<int> &group_order,
+                 std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks, int inner,
+                 double inner_tol) const;
+
+ private:
+  struct Group {
+    std::vector<int> points;
+    std::vector<Mat3> W;    // coupling of points i and j at W[i * m + j]
+  };
+  // one solve of the group's conditions as linear equations, the points' statuses fixed
+  void active_set_step(const Group &g, std::vector<SolverContact> &points, std::vector<Vec3> &u) const;
+  std::vector<Group> groups;
+  std::vector<int> group;    // per point: its group, -1 if not swept
+};
+
+}    // namespace bcm
+
+#endif
