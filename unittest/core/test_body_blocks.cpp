@@ -5,28 +5,15 @@
 #include "core/delassus.h"
 #include "core/nlgs_solver.h"
 
+#include "solver_bodies.h"
+
 #include <gtest/gtest.h>
 
 using namespace bcm;
+using bcm_test::box;
+using bcm_test::point;
 
 namespace {
-
-// a box of mass m and sides (a, b, c), centre at x (the position only sets lever arms)
-SolverBody box(double m, double a, double b, double c)
-{
-  SolverBody s;
-  s.inv_mass = Mat3::Identity() / m;
-  s.inv_inertia = Vec3(12.0 / (m * (b * b + c * c)), 12.0 / (m * (a * a + c * c)), 12.0 / (m * (a * a + b * b)))
-                      .asDiagonal();
-  return s;
-}
-
-SolverContact point(int a, int b, const Vec3 &ra, const Vec3 &rb, const Vec3 &n)
-{
-  SolverContact c;
-  c.a = a, c.b = b, c.ra = ra, c.rb = rb, c.frame = contact_frame(n), c.mu = 0.5;
-  return c;
-}
 
 // the four corners of a w x d rectangle in the plane z = z0 of a and b (centres ca, cb),
 // glued with stiffness k per unit area over a step h
