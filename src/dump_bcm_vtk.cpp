@@ -9,16 +9,28 @@
 #include "body_bcm_cell.h"
 #include "comm.h"
 #include "error.h"
+#include "compute.h"
 #include "group.h"
+#include "modify.h"
 #include "update.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <vector>
 
 using namespace LAMMPS_NS;
 
-DumpBCMVTK::DumpBCMVTK(LAMMPS *lmp, int narg, char **arg) : Dump(lmp, narg, arg), cells(nullptr)
+DumpBCMVTK::DumpBCMVTK(LAMMPS *lmp, int narg, char **arg) :
+    Dump(lmp, narg, arg), cells(nullptr), fragments(nullptr)
 {
-  if (narg != 5) error->all(FLERR, "Illegal dump bcm/vtk command: expected dump ID group bcm/vtk N file");
+  if (narg != 5 && narg != 7)
+    error->all(FLERR, "Illegal dump bcm/vtk command: expected dump ID group bcm/vtk N file [fragment c_ID]");
+  if (narg == 7) {
+    if (strcmp(arg[5], "fragment") != 0) error->all(FLERR, "Unknown dump bcm/vtk keyword {}", arg[5]);
+    if (strncmp(arg[6], "c_", 2) != 0) error->all(FLERR, "Dump bcm/vtk fragment needs c_ID, got {}", arg[6]);
+    fragment_id = arg[6] + 2;
+  }
   sort_flag = 0;
 }
 
@@ -26,6 +38,12 @@ void DumpBCMVTK::init_style()
 {
   cells = BodyBCMCell::of(atom);
   if (!cells) error->all(FLERR, "Dump bcm/vtk requires atom_style hybrid body bcm/cell");
+  fragments = nullptr;
+  if (!fragment_id.empty()) {
+    fragments = modify->get_compute_by_id(fragment_id);
+    if (!fragments || strcmp(fragments->style, "bcm/fragments") != 0)
+      error->all(FLERR, "Dump bcm/vtk fragment: no compute bcm/fragments with ID {}", fragment_id);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -35,6 +53,10 @@ void DumpBCMVTK::init_style()
 void DumpBCMVTK::write()
 {
   std::vector<double> buf;
+  if (fragments) {
+    fragments->compute_peratom();
+    fragments->invoked_peratom = update->ntimestep;
+  }
 
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
@@ -43,12 +65,17 @@ void DumpBCMVTK::write()
     buf.push_back(double(atom->tag[i]));
     buf.push_back(atom->molecule ? double(atom->molecule[i]) : 0.0);
     buf.push_back(double(atom->type[i]));
+    buf.push_back(fragments ? fragments->vector_atom[i] : 0.0);
     buf.push_back(double(p.vertices.size()));
     buf.push_back(double(p.faces.size()));
     for (const auto &f : p.faces) buf.push_back(double(f.size()));
     for (const auto &f : p.faces)
       for (int v : f) buf.push_back(double(v));
-    for (int t : nbr) buf.push_back(double(t));
+    // a face is broken if it has a neighbour in the grain but no bond to it (the special list
+    // holds every bond partner of the cell)
+    const tagint *partner = atom->special ? atom->special[i] : nullptr;
+    const tagint *end = partner ? partner + atom->nspecial[i][0] : nullptr;
+    for (int t : nbr) buf.push_back(t > 0 && partner && std::find(partner, end, tagint(t)) == end ? -double(t) : double(t));
     for (const auto &v : p.vertices)
       for (int d = 0; d < 3; d++) buf.push_back(v[d]);
   }
@@ -65,7 +92,7 @@ void DumpBCMVTK::write()
 
   // decode
   struct Cell {
-    double id, mol, type;
+    double id, mol, type, fragment;
     std::vector<std::vector<int>> faces;
     std::vector<int> nbr;
     std::vector<double> xyz;
@@ -73,7 +100,7 @@ void DumpBCMVTK::write()
   std::vector<Cell> list;
   for (std::size_t m = 0; m < all.size();) {
     Cell c;
-    c.id = all[m++], c.mol = all[m++], c.type = all[m++];
+    c.id = all[m++], c.mol = all[m++], c.type = all[m++], c.fragment = all[m++];
     const int nv = int(all[m++]), nf = int(all[m++]);
     c.faces.resize(nf);
     for (auto &f : c.faces) f.resize(int(all[m++]));
@@ -112,14 +139,20 @@ void DumpBCMVTK::write()
     }
     offset += c.xyz.size() / 3;
   }
-  // per polygon: the cell's atom ID, grain (molecule) ID, type, and the cell across the face
+  // per polygon: the cell's atom ID, grain (molecule) ID, type, the cell across the face, whether
+  // the face's bond is lost, and the cell's fragment
   utils::print(out, "CELL_DATA {}\n", npolys);
-  const char *names[4] = {"id", "grain", "type", "neighbor"};
-  for (int field = 0; field < 4; field++) {
+  const char *names[6] = {"id", "grain", "type", "neighbor", "broken", "fragment"};
+  for (int field = 0; field < (fragments ? 6 : 5); field++) {
     utils::print(out, "SCALARS {} int 1\nLOOKUP_TABLE default\n", names[field]);
     for (const auto &c : list)
       for (std::size_t f = 0; f < c.faces.size(); f++) {
-        const double v = field == 0 ? c.id : field == 1 ? c.mol : field == 2 ? c.type : double(c.nbr[f]);
+        const double v = field == 0 ? c.id
+            : field == 1            ? c.mol
+            : field == 2            ? c.type
+            : field == 3            ? std::fabs(double(c.nbr[f]))
+            : field == 4            ? double(c.nbr[f] < 0)
+                                    : c.fragment;
         utils::print(out, "{}\n", (long long) v);
       }
   }

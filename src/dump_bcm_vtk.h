@@ -14,10 +14,14 @@ DumpStyle(bcm/vtk,DumpBCMVTK);
 
 #include "dump.h"
 
+#include <string>
+
 namespace LAMMPS_NS {
 
-// dump ID group bcm/vtk N file: the cells as polygons in a legacy VTK polydata file (ParaView),
-// one file per snapshot ('*' in the name is replaced by the timestep)
+// dump ID group bcm/vtk N file [fragment c_ID]: the cells as polygons in a legacy VTK polydata
+// file (ParaView), one file per snapshot ('*' in the name is replaced by the timestep), with
+// per face its cell, grain, type, neighbour, whether its bond is lost and (with a compute
+// bcm/fragments) its cell's fragment
 class DumpBCMVTK : public Dump {
  public:
   DumpBCMVTK(class LAMMPS *, int, char **);
@@ -31,6 +35,8 @@ class DumpBCMVTK : public Dump {
 
  private:
   class BodyBCMCell *cells;
+  std::string fragment_id;
+  class Compute *fragments;
 };
 
 }    // namespace LAMMPS_NS

@@ -2,10 +2,11 @@
 """Render a BCM cell file written by `dump ... bcm/vtk` (legacy VTK polydata) to a PNG.
 
   bcm_render.py cells.vtk out.png [--explode F] [--grain ID] [--view ELEV AZIM] [--title T]
+                [--colour cell|grain|fragment]
 
 --explode F moves every cell away from its grain's centre by F times its offset, so that the
 cells of a grain can be seen (an exploded view, as Fig. 1 of the reference paper). Cells are
-coloured one by one; needs python3-matplotlib (tools/setup-debian.sh installs it).
+coloured one by one, or by grain, or by fragment (a file written with `fragment c_ID`, Fig. 2); needs python3-matplotlib (tools/setup-debian.sh installs it).
 """
 import argparse
 import sys
@@ -52,10 +53,17 @@ def main():
     ap.add_argument("--grain", type=int, default=None)
     ap.add_argument("--view", type=float, nargs=2, default=(22.0, 35.0))
     ap.add_argument("--title", default=None)
+    ap.add_argument("--colour", choices=("cell", "grain", "fragment"), default="cell")
     a = ap.parse_args()
 
     pts, polys, fields = read_vtk(a.vtk)
     cell, grain = fields["id"], fields["grain"]
+    key = "id" if a.colour == "cell" else a.colour
+    if key not in fields:
+        sys.exit(f"bcm_render: {a.vtk} has no field '{key}' (dump bcm/vtk ... fragment c_ID writes it)")
+    # neighbouring IDs (a grain's cells, its fragments' lowest IDs) get distinct colours
+    rank = {v: k for k, v in enumerate(sorted(set(fields[key])))}
+    colour_by = [(rank[v] * 7) % 20 for v in fields[key]]
     keep = [p for p in range(len(polys)) if a.grain is None or grain[p] == a.grain]
     if not keep:
         sys.exit(f"bcm_render: no cell of grain {a.grain} in {a.vtk}")
@@ -88,7 +96,7 @@ def main():
             lo = [min(lo[d], v[d]) for d in range(3)]
             hi = [max(hi[d], v[d]) for d in range(3)]
         faces.append(poly)
-        colors.append(cmap(c % 20))
+        colors.append(cmap(colour_by[p]))
 
     fig = plt.figure(figsize=(6, 6), dpi=120)
     ax = fig.add_subplot(projection="3d")

@@ -15,6 +15,7 @@
 #include "testing/core.h"
 #include "gtest/gtest.h"
 
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -110,6 +111,40 @@ TEST_F(ComputeBCMFragmentsTest, AGrainWithoutBondsIsItsCells)
   EXPECT_GT(expect, 0.0);
   EXPECT_NEAR(eq("c_frag[3]"), expect, 1e-12);
   EXPECT_NEAR(eq("c_frag[6]"), d_max, 1e-12);
+}
+
+TEST_F(ComputeBCMFragmentsTest, VtkFileMarksBrokenFacesAndFragments)
+{
+  const std::string file = prefix + "pieces.vtk";
+  run(setup + "compute cb all bcm/bonds\nrun 0 post no");
+  const double intact = eq("c_cb[2]");
+  run("group one molecule 3\ndelete_bonds one multi remove special\nrun 0 post no\n"
+      "write_dump all bcm/vtk " + file + " fragment c_frag");
+  const double lost = intact - eq("c_cb[2]");
+  ASSERT_GT(lost, 0.0);
+  if (me != 0) return;
+  // the per-polygon fields after CELL_DATA: SCALARS name int 1 / LOOKUP_TABLE default / values
+  std::ifstream in(file);
+  std::string word, current;
+  std::map<std::string, std::vector<long>> field;
+  while (in >> word) {
+    if (word == "SCALARS") {
+      std::string type, lookup, table;
+      int ncomp;
+      in >> current >> type >> ncomp >> lookup >> table;
+    } else if (!current.empty()) {
+      field[current].push_back(std::stol(word));
+    }
+  }
+  ASSERT_EQ(field["broken"].size(), field["id"].size());
+  ASSERT_EQ(field["fragment"].size(), field["id"].size());
+  long broken = 0;
+  for (std::size_t p = 0; p < field["id"].size(); p++) {
+    broken += field["broken"][p];
+    if (field["broken"][p]) EXPECT_EQ(field["grain"][p], 3);    // only grain 3 lost bonds
+  }
+  EXPECT_EQ(broken, long(2 * lost));    // each lost bond: its face on both cells
+  EXPECT_EQ(std::set<long>(field["fragment"].begin(), field["fragment"].end()).size(), 21u);
 }
 
 TEST_F(ComputeBCMFragmentsTest, BadInput)

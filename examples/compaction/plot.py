@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""Figures of one or more compaction runs (in.compaction), as the reference paper has them:
+
+  plot.py out-folder [out-folder ...]     (one folder per run, e.g. one per eta)
+
+writes, in the first folder: void_ratio.png (Fig. 3: e vs sigma_h / eta), sizes.png (Fig. 4:
+h(d) at the strains reached among 0, 0.05, 0.1, 0.15, 0.18, with h*), breakage.png (Fig. 5:
+B_r vs eps_h) and bonds.png (Fig. 6: l_t / N_b0 and l_s / N_b0 vs sigma_h / eta); prints the
+final values of each run."""
+import glob
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path) as f:
+        lines = [l.strip() for l in f if l.strip() and not l.startswith("#")]
+    names = lines[0].split(",")
+    rows = [[float(x) for x in l.split(",")] for l in lines[1:]]
+    return {n: [r[k] for r in rows] for k, n in enumerate(names)}
+
+
+def eta_of(folder):
+    """eta from the log of the run (the line 'variable eta index ...' or -var eta)"""
+    for log in glob.glob(os.path.join(folder, "..", "log*")) + glob.glob(os.path.join(folder, "log*")):
+        with open(log) as f:
+            m = re.search(r"eta index (\S+)", f.read())
+            if m:
+                return float(m.group(1))
+    return None
+
+
+def read_sizes(path):
+    """(d, V) of every fragment of a dump local snapshot"""
+    out = []
+    with open(path) as f:
+        lines = f.readlines()
+    start = next(k for k, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")) + 1
+    for l in lines[start:]:
+        w = l.split()
+        if len(w) >= 2:
+            out.append((float(w[0]), float(w[1])))
+    return out
+
+
+def main(folders):
+    runs = [(f, read_csv(os.path.join(f, "compaction.csv"))) for f in folders]
+    first = folders[0]
+
+    fig, ax = plt.subplots()
+    for f, r in runs:
+        ax.plot(r["sigma_h_over_eta"], r["e"], label=os.path.basename(os.path.normpath(f)))
+    ax.set_xlabel("sigma_h / eta")
+    ax.set_ylabel("void ratio e")
+    ax.set_xscale("symlog", linthresh=0.01)
+    ax.legend()
+    fig.savefig(os.path.join(first, "void_ratio.png"), dpi=120)
+
+    fig, ax = plt.subplots()
+    for f, r in runs:
+        ax.plot(r["eps_h"], r["B_r"], label=os.path.basename(os.path.normpath(f)))
+    ax.set_xlabel("eps_h")
+    ax.set_ylabel("B_r")
+    ax.legend()
+    fig.savefig(os.path.join(first, "breakage.png"), dpi=120)
+
+    fig, ax = plt.subplots()
+    for f, r in runs:
+        name = os.path.basename(os.path.normpath(f))
+        ax.plot(r["sigma_h_over_eta"], r["lt_over_Nb0"], "--", label=name + " tension")
+        ax.plot(r["sigma_h_over_eta"], r["ls_over_Nb0"], label=name + " shear")
+    ax.set_xlabel("sigma_h / eta")
+    ax.set_ylabel("bonds lost / N_b0")
+    ax.legend()
+    fig.savefig(os.path.join(first, "bonds.png"), dpi=120)
+
+    # h(d) of the first run at the snapshot nearest each target strain
+    r = runs[0][1]
+    snaps = sorted(glob.glob(os.path.join(first, "sizes.*.txt")), key=lambda p: int(p.split(".")[-2]))
+    fig, ax = plt.subplots()
+    d_max = None
+    for target in (0.0, 0.05, 0.1, 0.15, 0.18):
+        best = None
+        for p in snaps:
+            step = int(p.split(".")[-2])
+            k = min(range(len(r["step"])), key=lambda i: abs(r["step"][i] - step))
+            if best is None or abs(r["eps_h"][k] - target) < abs(best[1] - target):
+                best = (p, r["eps_h"][k])
+        if best is None or (target > 0 and abs(best[1] - target) > 0.02):
+            continue
+        pieces = sorted(read_sizes(best[0]))
+        total = sum(v for _, v in pieces)
+        d_max = d_max or max(d for d, _ in pieces)
+        acc, xs, ys = 0.0, [], []
+        for d, v in pieces:
+            acc += v
+            xs.append(d / d_max)
+            ys.append(acc / total)
+        ax.step(xs, ys, where="post", label=f"eps_h = {best[1]:.3f}")
+    if d_max:
+        xs = [10 ** (-2 + 2 * k / 100) for k in range(101)]
+        ax.plot(xs, [x ** 0.4 for x in xs], "k:", label="h* = (d/d_max)^0.4")
+    ax.set_xscale("log")
+    ax.set_xlabel("d / d_max")
+    ax.set_ylabel("h(d)")
+    ax.legend()
+    fig.savefig(os.path.join(first, "sizes.png"), dpi=120)
+
+    for f, r in runs:
+        print(f"{f}: {len(r['step'])} rows; final sigma_h/eta {r['sigma_h_over_eta'][-1]:.3f}, eps_h "
+              f"{r['eps_h'][-1]:.4f}, e {r['e'][-1]:.4f} (from {r['e'][0]:.4f}), B_r {r['B_r'][-1]:.4f}, "
+              f"l_t/N_b0 {r['lt_over_Nb0'][-1]:.4f}, l_s/N_b0 {r['ls_over_Nb0'][-1]:.4f}, "
+              f"fragments {int(r['fragments'][-1])}")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    main(sys.argv[1:])
