@@ -8,9 +8,7 @@ h(d) at the strains reached among 0, 0.05, 0.1, 0.15, 0.18, with h*), breakage.p
 B_r vs eps_h) and bonds.png (Fig. 6: l_t / N_b0 and l_s / N_b0 vs sigma_h / eta); prints the
 final values of each run."""
 import glob
-import math
 import os
-import re
 import sys
 
 import matplotlib
@@ -25,16 +23,6 @@ def read_csv(path):
     names = lines[0].split(",")
     rows = [[float(x) for x in l.split(",")] for l in lines[1:]]
     return {n: [r[k] for r in rows] for k, n in enumerate(names)}
-
-
-def eta_of(folder):
-    """eta from the log of the run (the line 'variable eta index ...' or -var eta)"""
-    for log in glob.glob(os.path.join(folder, "..", "log*")) + glob.glob(os.path.join(folder, "log*")):
-        with open(log) as f:
-            m = re.search(r"eta index (\S+)", f.read())
-            if m:
-                return float(m.group(1))
-    return None
 
 
 def read_sizes(path):

@@ -289,6 +289,54 @@ TEST_F(BondBCMTest, DensePileHoldsItsBondsAndClosesItsEnergy)
   }
 }
 
+// The compaction protocol (examples/compaction) on 8 grains at eta = 1/16 and 16 MPa: rigid cells
+// and bonds whose stiffness scales with C_t have no other stress scale, so with the time step as
+// eta^(-1/2) (and gravity as eta, to keep it out of the comparison) the runs are the same in
+// sigma / eta. With eta 256 times apart every quantity scales by a power of 2, exactly in floating
+// point, so the runs agree to rounding although a packing is chaotic (at 0.1 and 10 MPa, rounding
+// alone makes e differ by 1% after 900 steps).
+TEST_F(BondBCMTest, CompactionIsTheSameInSigmaOverEta)
+{
+  double e[2], eps[2], br[2], lost_t[2], lost_s[2];
+  const double etas[2] = {1e6 / 16, 1e6 * 16};
+  for (int k = 0; k < 2; ++k) {
+    const double eta = etas[k], dt = 1e-5 * std::sqrt(1e6 / eta);
+    run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
+        "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
+        "region box block 0 0.0027 0 0.0027 0 0.0027\n"
+        "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
+        "create_grains 8 box 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
+        "spacing 0.00125\n"
+        "bond_style bcm\n" + fmt::format("bond_coeff 1 {} {} unbreakable\n", eta, eta) +
+        "compute cb all bcm/bonds\ncompute frag all bcm/fragments\n" +
+        fmt::format("fix g all gravity {} vector 0 0 -1\ntimestep {:.17g}\n", 9.81 * eta / 1e6, dt) +
+        fmt::format("fix nscd all bcm/nscd mu 0.4 tol 1e-4 order forward groups 20 wall xlo fixed 0 wall ylo fixed 0 "
+                    "wall zlo fixed 0 wall xhi stress 0.0027 {0} wall yhi stress 0.0027 {0} wall zhi stress 0.0027 {0}\n",
+                    0.01 * eta) +
+        "run 400 post no\n" +
+        fmt::format("bond_coeff 1 {} {}\n", eta, eta) +
+        "variable X equal f_nscd[18]\nvariable Y equal f_nscd[21]\nvariable H0 equal f_nscd[24]\n"
+        "variable X0 equal ${X}\nvariable Y0 equal ${Y}\nvariable Z0 equal ${H0}\nunfix nscd\n" +
+        fmt::format("variable ramp equal {}*(0.01+1.99*elapsed/200)\n", eta) +
+        "fix nscd all bcm/nscd mu 0.4 tol 1e-4 order forward groups 20 wall xlo fixed 0 wall ylo fixed 0 "
+        "wall zlo fixed 0 wall xhi fixed ${X0} wall yhi fixed ${Y0} wall zhi stress ${Z0} v_ramp\n"
+        "run 200 post no");
+    e[k] = eq("v_X0*v_Y0*f_nscd[24]/c_frag[4]-1");
+    eps[k] = eq("(v_Z0-f_nscd[24])/v_Z0");
+    br[k] = eq("c_frag[3]");
+    lost_t[k] = eq("c_cb[3]"), lost_s[k] = eq("c_cb[4]");
+    if (me == 0)
+      std::fprintf(stderr, "[ compaction ] eta = %g: e %.8g, eps_h %.8g, B_r %.8g, lost %g in tension, %g in shear\n",
+                   eta, e[k], eps[k], br[k], lost_t[k], lost_s[k]);
+  }
+  EXPECT_GT(lost_t[0] + lost_s[0], 0.0);    // the ramp to 2 eta breaks bonds
+  EXPECT_NEAR(e[1] / e[0], 1.0, 1e-12);
+  EXPECT_NEAR(eps[1] / eps[0], 1.0, 1e-12);
+  EXPECT_NEAR(br[1], br[0], 1e-12);
+  EXPECT_EQ(lost_t[1], lost_t[0]);
+  EXPECT_EQ(lost_s[1], lost_s[0]);
+}
+
 TEST_F(BondBCMTest, Errors)
 {
   if (nprocs > 1) GTEST_SKIP() << "error tests run on one rank";
