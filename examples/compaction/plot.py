@@ -105,7 +105,8 @@ def main(folders):
         print(f"{f}: {len(r['step'])} rows; final sigma_h/eta {r['sigma_h_over_eta'][-1]:.3f}, eps_h "
               f"{r['eps_h'][-1]:.4f}, e {r['e'][-1]:.4f} (from {r['e'][0]:.4f}), B_r {r['B_r'][-1]:.4f}, "
               f"l_t/N_b0 {r['lt_over_Nb0'][-1]:.4f}, l_s/N_b0 {r['ls_over_Nb0'][-1]:.4f}, "
-              f"fragments {int(r['fragments'][-1])}")
+              f"fragments {int(r['fragments'][-1])}"
+              + (f", largest inertial number {max(r['inertial']):.2e}" if "inertial" in r else ""))
 
 
 if __name__ == "__main__":
