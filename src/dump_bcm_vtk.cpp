@@ -8,14 +8,13 @@
 #include "atom.h"
 #include "body_bcm_cell.h"
 #include "comm.h"
-#include "error.h"
 #include "compute.h"
+#include "error.h"
 #include "group.h"
 #include "modify.h"
 #include "update.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -47,16 +46,13 @@ void DumpBCMVTK::init_style()
 }
 
 /* ----------------------------------------------------------------------
-   every rank packs its cells, rank 0 writes: per cell  id mol type nv nf  nfv... ids... nbr...  xyz...
+   every rank packs its cells, rank 0 writes: per cell  id mol type fragment nv nf  nfv... ids... nbr... broken... xyz...
 ------------------------------------------------------------------------- */
 
 void DumpBCMVTK::write()
 {
   std::vector<double> buf;
-  if (fragments) {
-    fragments->compute_peratom();
-    fragments->invoked_peratom = update->ntimestep;
-  }
+  if (fragments) fragments->compute_peratom();
 
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
@@ -71,11 +67,12 @@ void DumpBCMVTK::write()
     for (const auto &f : p.faces) buf.push_back(double(f.size()));
     for (const auto &f : p.faces)
       for (int v : f) buf.push_back(double(v));
+    for (int t : nbr) buf.push_back(double(t));
     // a face is broken if it has a neighbour in the grain but no bond to it (the special list
     // holds every bond partner of the cell)
     const tagint *partner = atom->special ? atom->special[i] : nullptr;
     const tagint *end = partner ? partner + atom->nspecial[i][0] : nullptr;
-    for (int t : nbr) buf.push_back(t > 0 && partner && std::find(partner, end, tagint(t)) == end ? -double(t) : double(t));
+    for (int t : nbr) buf.push_back(t > 0 && partner && std::find(partner, end, tagint(t)) == end ? 1.0 : 0.0);
     for (const auto &v : p.vertices)
       for (int d = 0; d < 3; d++) buf.push_back(v[d]);
   }
@@ -94,7 +91,7 @@ void DumpBCMVTK::write()
   struct Cell {
     double id, mol, type, fragment;
     std::vector<std::vector<int>> faces;
-    std::vector<int> nbr;
+    std::vector<int> nbr, broken;
     std::vector<double> xyz;
   };
   std::vector<Cell> list;
@@ -108,6 +105,8 @@ void DumpBCMVTK::write()
       for (int &v : f) v = int(all[m++]);
     c.nbr.resize(nf);
     for (int &t : c.nbr) t = int(all[m++]);
+    c.broken.resize(nf);
+    for (int &b : c.broken) b = int(all[m++]);
     c.xyz.assign(all.begin() + m, all.begin() + m + 3 * nv);
     m += 3 * nv;
     list.push_back(std::move(c));
@@ -150,8 +149,8 @@ void DumpBCMVTK::write()
         const double v = field == 0 ? c.id
             : field == 1            ? c.mol
             : field == 2            ? c.type
-            : field == 3            ? std::fabs(double(c.nbr[f]))
-            : field == 4            ? double(c.nbr[f] < 0)
+            : field == 3            ? double(c.nbr[f])
+            : field == 4            ? double(c.broken[f])
                                     : c.fragment;
         utils::print(out, "{}\n", (long long) v);
       }

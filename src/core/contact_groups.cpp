@@ -3,8 +3,6 @@
 
 #include "core/body_blocks.h"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
@@ -21,7 +19,7 @@ const BodyBlocks &no_blocks()
 
 }    // namespace
 
-void ContactGroups::active_set_step(const Group &g, std::vector<SolverContact> &points, std::vector<Vec3> &u) const
+void ContactGroups::active_set_step(const Group &g, std::vector<SolverContact> &points)
 {
   // Taking each point's status as known (open: r = 0; stick: U = 0; slide: U_n = 0 with r on the
   // cone along its present direction), the group's conditions are linear: r_i = E_i y_i with y_i
@@ -30,9 +28,10 @@ void ContactGroups::active_set_step(const Group &g, std::vector<SolverContact> &
   // at most. The solution is kept only once it is consistent; the passes that follow polish the
   // slide directions.
   const int m = int(g.points.size());
-  std::vector<Vec3> free(m);    // the velocities without the group's impulses, shift included
-  std::vector<ContactStatus> status(m);
-  std::vector<Vec3> slide_dir(m);    // a sliding point's r / r_n
+  // free: the velocities without the group's impulses, shift included; slide_dir: a sliding
+  // point's r / r_n
+  auto &[u, r0, free, slide_dir, rnew, unew, status, offset, A, rhs, y, now] = scratch;
+  free.resize(m), slide_dir.resize(m), rnew.resize(m), unew.resize(m), status.resize(m), offset.resize(m + 1);
   for (int i = 0; i < m; i++) {
     const SolverContact &c = points[g.points[i]];
     free[i] = u[i];
@@ -44,16 +43,14 @@ void ContactGroups::active_set_step(const Group &g, std::vector<SolverContact> &
       else status[i] = ContactStatus::stick;
     }
   }
-  std::vector<int> offset(m + 1);
-  std::vector<Vec3> rnew(m), unew(m);
   for (int pass = 0; pass < 8; pass++) {
     offset[0] = 0;
     for (int i = 0; i < m; i++)
       offset[i + 1] = offset[i] + (status[i] == ContactStatus::stick ? 3 : status[i] == ContactStatus::slide ? 1 : 0);
     const int n = offset[m];
     if (n == 0) return;    // all open: the Gauss-Seidel passes have it
-    Eigen::MatrixXd A(n, n);
-    Eigen::VectorXd rhs(n);
+    A.resize(n, n);    // every entry is set below
+    rhs.resize(n);
     for (int i = 0; i < m; i++) {
       const int ni = offset[i + 1] - offset[i];
       if (ni == 0) continue;
@@ -69,11 +66,11 @@ void ContactGroups::active_set_step(const Group &g, std::vector<SolverContact> &
       if (ni == 3) rhs.segment<3>(offset[i]) = -free[i];
       else rhs[offset[i]] = -free[i].z();
     }
-    Eigen::VectorXd y = A.partialPivLu().solve(rhs);
+    y = A.partialPivLu().solve(rhs);
     if (!y.allFinite()) {
       // a singular group (points a rigid cell makes indeterminate): the smallest change from the
       // present impulses, so that their share stays what the sweeps made it
-      Eigen::VectorXd now(n);
+      now.resize(n);
       for (int i = 0; i < m; i++) {
         const Vec3 &r = points[g.points[i]].r;
         if (offset[i + 1] - offset[i] == 3) now.segment<3>(offset[i]) = r;
@@ -147,6 +144,8 @@ void ContactGroups::build(const std::vector<SolverContact> &points, const std::v
   for (Group &g : groups) {
     const int m = int(g.points.size());
     if (m == 1) continue;    // a single point uses its own W
+    g.direct = m <= MAX_DIRECT;
+    for (int k : g.points) g.direct = g.direct && points[k].law == SolverContact::COULOMB;
     g.W.resize(std::size_t(m) * m);
     for (int i = 0; i < m; i++)
       for (int j = i; j < m; j++) {
@@ -169,10 +168,10 @@ void ContactGroups::order(const std::vector<int> &point_order, std::vector<int> 
 
 QuadSums ContactGroups::sweep(std::vector<SolverContact> &points, const std::vector<int> &group_order,
                               std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks, int inner,
-                              double inner_tol) const
+                              double inner_tol)
 {
   QuadSums q;
-  std::vector<Vec3> u, r0;
+  std::vector<Vec3> &u = scratch.u, &r0 = scratch.r0;
   for (int gi : group_order) {
     const Group &g = groups[gi];
     const int m = int(g.points.size());
@@ -186,10 +185,8 @@ QuadSums ContactGroups::sweep(std::vector<SolverContact> &points, const std::vec
       u[i] = relative_velocity(points[g.points[i]], bodies);
       r0[i] = points[g.points[i]].r;
     }
-    bool coulomb = true;
-    for (int k : g.points) coulomb = coulomb && points[k].law == SolverContact::COULOMB;
     for (int it = 0; it < std::max(inner, 1); it++) {
-      if (coulomb && it == 1 && m <= MAX_DIRECT) active_set_step(g, points, u);
+      if (g.direct && it == 1) active_set_step(g, points);
       double change = 0.0, size = 0.0;
       for (int i = 0; i < m; i++) {
         SolverContact &c = points[g.points[i]];

@@ -10,6 +10,8 @@
 
 #include "core/nlgs.h"
 
+#include <Eigen/Dense>
+
 #include <vector>
 
 namespace bcm {
@@ -25,26 +27,35 @@ class ContactGroups {
              const std::vector<SolverBody> &bodies, const BodyBlocks *blocks);
 
   int ngroups() const { return int(groups.size()); }
-  int group_of(int point) const { return group[point]; }
-  int size(int g) const { return int(groups[g].points.size()); }
 
   // the groups in the order of their first point in `point_order`
   void order(const std::vector<int> &point_order, std::vector<int> &group_order) const;
 
-  // one sweep over the groups in `group_order`: each group iterates on its own points at most
-  // `inner` times, until the change of an iteration is below inner_tol of its impulses
+  // one sweep over the groups in `group_order`: each group makes at most `inner` passes over its
+  // own points (the direct step before the second), until the change of a pass is below
+  // inner_tol of its impulses
   QuadSums sweep(std::vector<SolverContact> &points, const std::vector<int> &group_order,
                  std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks, int inner,
-                 double inner_tol) const;
+                 double inner_tol);
 
  private:
   struct Group {
     std::vector<int> points;
     std::vector<Mat3> W;    // coupling of points i and j at W[i * m + j]
+    bool direct = false;    // Coulomb points only, at most MAX_DIRECT: solved directly
+  };
+  // the storage of one group's solve, kept from group to group and sweep to sweep
+  struct Scratch {
+    std::vector<Vec3> u, r0, free, slide_dir, rnew, unew;
+    std::vector<ContactStatus> status;
+    std::vector<int> offset;
+    Eigen::MatrixXd A;
+    Eigen::VectorXd rhs, y, now;
   };
   // one solve of the group's conditions as linear equations, the points' statuses fixed
-  void active_set_step(const Group &g, std::vector<SolverContact> &points, std::vector<Vec3> &u) const;
+  void active_set_step(const Group &g, std::vector<SolverContact> &points);
   std::vector<Group> groups;
+  Scratch scratch;
   std::vector<int> group;    // per point: its group, -1 if not swept
 };
 
