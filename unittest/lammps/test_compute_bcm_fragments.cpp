@@ -155,4 +155,10 @@ TEST_F(ComputeBCMFragmentsTest, BadInput)
   TEST_FAILURE(".*alpha must be below 3, got 3.*", command("compute f2 all bcm/fragments alpha 3"););
   TEST_FAILURE(".*Illegal compute bcm/fragments alpha command: missing argument.*",
                command("compute f2 all bcm/fragments alpha"););
+  TEST_FAILURE(".*Unknown dump bcm/vtk keyword colour.*", command("dump d all bcm/vtk 1 x.vtk colour c_frag"););
+  TEST_FAILURE(".*Dump bcm/vtk fragment needs c_ID, got frag.*", command("dump d all bcm/vtk 1 x.vtk fragment frag"););
+  TEST_FAILURE(".*Dump bcm/vtk fragment: no compute bcm/fragments with ID cb.*", {
+    command("compute cb all bcm/bonds");
+    command("write_dump all bcm/vtk x.vtk fragment c_cb");
+  });
 }
