@@ -21,7 +21,7 @@ using namespace LAMMPS_NS;
 using bcm::Mat3;
 using bcm::Vec3;
 
-BCMRankExchange::BCMRankExchange(LAMMPS *lmp_, Fix *fix_, const BCMWalls &walls_) :
+BCMRankExchange::BCMRankExchange(LAMMPS *lmp_, Fix *fix_, BCMWalls &walls_) :
     lmp(lmp_), fix(fix_), walls(walls_), bodies(nullptr), inv_mass(nullptr), inv_inertia(nullptr), mode(VELOCITY)
 {
 }
@@ -107,7 +107,7 @@ void BCMRankExchange::end_sweep(std::vector<bcm::SolverBody> &b)
     }
   }
   share_velocities();
-  walls.sum_impulses(nall, b, vstart, *inv_mass);
+  walls.sum_impulses(nall, b, *inv_mass);
 }
 
 void BCMRankExchange::sum(double *values, int n)

@@ -26,7 +26,7 @@ namespace LAMMPS_NS {
 class BCMRankExchange : public bcm::RankExchange {
  public:
   // `fix` is the fix whose forward/reverse communication callbacks call the pack functions below
-  BCMRankExchange(class LAMMPS *, class Fix *fix, const class BCMWalls &walls);
+  BCMRankExchange(class LAMMPS *, class Fix *fix, class BCMWalls &walls);
 
   // the step's bodies: cells [0, nall) (owned, then ghosts), then the walls, with their true
   // inverse masses and inertias
@@ -55,7 +55,7 @@ class BCMRankExchange : public bcm::RankExchange {
  private:
   class LAMMPS *lmp;
   class Fix *fix;
-  const class BCMWalls &walls;
+  class BCMWalls &walls;
   std::vector<bcm::SolverBody> *bodies;
   const std::vector<bcm::Mat3> *inv_mass, *inv_inertia;
   enum { VELOCITY, CHANGE, MULTIPLICITY } mode;

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -42,6 +43,7 @@ int BCMWalls::parse(int iarg, int narg, char **arg)
   iarg += 4;
   w.mu = 0.0;
   w.mass = -1.0;
+  w.vmax = std::numeric_limits<double>::infinity();
   w.ivar = -1;
   if (kind == "fixed") {
     w.style = FIXED;
@@ -64,6 +66,12 @@ int BCMWalls::parse(int iarg, int narg, char **arg)
       if (w.style != STRESS) error->all(FLERR, "Fix {} wall mass applies to stress walls only", style);
       w.mass = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(w.mass > 0.0)) error->all(FLERR, "Fix {} wall mass must be positive, got {}", style, w.mass);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "vmax") == 0) {
+      if (w.style != STRESS) error->all(FLERR, "Fix {} wall vmax applies to stress walls only", style);
+      w.vmax = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(w.vmax > 0.0) || !std::isfinite(w.vmax))
+        error->all(FLERR, "Fix {} wall vmax must be a positive speed, got {}", style, w.vmax);
       iarg += 2;
     } else if (strcmp(arg[iarg], "wmu") == 0) {
       w.mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -194,7 +202,8 @@ void BCMWalls::predict(double h, double theta, int first, std::vector<bcm::Solve
       check_target(w, sigma);
       inv_mass[iw] = axis * axis.transpose() / w.mass;
       w.push = -w.side * sigma * area(w);
-      w.velocity += h * w.push / w.mass;
+      w.v_free = w.velocity + h * w.push / w.mass;
+      w.velocity = limited(w, w.v_free);
     }
     bodies[iw].v = w.velocity * axis;
   }
@@ -207,8 +216,7 @@ void BCMWalls::plane(std::size_t k, Vec3 &normal, double &offset) const
   offset = normal.dot(w.pos_m * Vec3::Unit(w.dim));
 }
 
-void BCMWalls::sum_impulses(int first, std::vector<bcm::SolverBody> &bodies, const std::vector<Vec3> &vstart,
-                            const std::vector<Mat3> &inv_mass) const
+void BCMWalls::sum_impulses(int first, std::vector<bcm::SolverBody> &bodies, const std::vector<Mat3> &inv_mass)
 {
   if (walls.empty()) return;
   std::vector<double> dp(walls.size()), all(walls.size());
@@ -216,8 +224,11 @@ void BCMWalls::sum_impulses(int first, std::vector<bcm::SolverBody> &bodies, con
   MPI_Allreduce(dp.data(), all.data(), int(walls.size()), MPI_DOUBLE, MPI_SUM, world);
   for (std::size_t k = 0; k < walls.size(); k++) {
     const int iw = first + int(k);
-    if (walls[k].style != STRESS) continue;
-    bodies[iw].v = vstart[iw] + inv_mass[iw] * (all[k] * Vec3::Unit(walls[k].dim));
+    Wall &w = walls[k];
+    if (w.style != STRESS) continue;
+    // the limit applies to the velocity all the impulses so far give, not to each sweep's change
+    w.v_free += (inv_mass[iw] * (all[k] * Vec3::Unit(w.dim)))[w.dim];
+    bodies[iw].v = limited(w, w.v_free) * Vec3::Unit(w.dim);
   }
 }
 
@@ -246,6 +257,12 @@ void BCMWalls::collect_forces(const std::vector<bcm::SolverContact> &contacts, i
     walls[k].force = wfa[k];
     walls[k].velocity = bodies[first + k].v.dot(Vec3::Unit(walls[k].dim));
   }
+}
+
+double BCMWalls::limited(const Wall &w, double velocity)
+{
+  // the wall moves into the sample along -side
+  return -w.side * velocity > w.vmax ? -w.side * w.vmax : velocity;
 }
 
 void BCMWalls::correct(double h, double theta)

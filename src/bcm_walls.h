@@ -27,17 +27,19 @@ class BCMWalls : protected Pointers {
     int dim, side;          // axis 0..2; side -1 = lo (normal +e_d), +1 = hi (normal -e_d)
     Style style;
     double position, velocity, mass, mu;
+    double vmax;            // stress walls: the largest speed into the sample (infinite: none)
     double value;           // prescribed velocity or stress
     std::string var;        // equal-style variable for it, or empty
     int ivar;
     double force;           // normal force from the cells in the last step (compressive > 0)
     double pos_m;           // position at the detection configuration
     double v_start, push;   // this step: velocity before it, and the imposed force (stress walls)
+    double v_free;          // this step: the velocity without the speed limit (stress walls)
   };
 
   BCMWalls(class LAMMPS *, const std::string &fix_style);
 
-  // the keyword `wall face style position [value] [mass M] [wmu mu]` at arg[iarg] ("wall"):
+  // the keyword `wall face style position [value] [mass M] [vmax V] [wmu mu]` at arg[iarg] ("wall"):
   // returns the index after it
   int parse(int iarg, int narg, char **arg);
   std::size_t size() const { return walls.size(); }
@@ -59,8 +61,7 @@ class BCMWalls : protected Pointers {
   void plane(std::size_t k, bcm::Vec3 &normal, double &offset) const;
 
   // after a sweep: each stress wall moves by the impulses of every rank
-  void sum_impulses(int first, std::vector<bcm::SolverBody> &bodies, const std::vector<bcm::Vec3> &vstart,
-                    const std::vector<bcm::Mat3> &inv_mass) const;
+  void sum_impulses(int first, std::vector<bcm::SolverBody> &bodies, const std::vector<bcm::Mat3> &inv_mass);
   // per wall, the number of ranks with contacts on it (mass splitting)
   std::vector<double> multiplicity(const std::vector<bcm::SolverContact> &contacts, int first) const;
   // after the solve: forces from the contacts' impulses and the walls' new velocities
@@ -68,6 +69,8 @@ class BCMWalls : protected Pointers {
               double h);
   // the end of the step
   void correct(double h, double theta);
+  // the impulse the speed limit of stress wall k took in the last step (along its axis)
+  double brake(std::size_t k) const { return walls[k].mass * (walls[k].velocity - walls[k].v_free); }
 
   // the fix's output vector: position, velocity, force of each wall
   static constexpr int NOUTPUT = 3;
@@ -84,6 +87,8 @@ class BCMWalls : protected Pointers {
   void check_target(const Wall &w, double value) const;
   static std::string name(const Wall &w);
   double area(const Wall &w) const;
+  // the velocity of stress wall w along its axis, its speed into the sample capped at vmax
+  static double limited(const Wall &w, double velocity);
 };
 
 }    // namespace LAMMPS_NS

@@ -63,6 +63,7 @@ void FixBCMNSCD::energy_end()
       e[0] += 0.5 * w.mass * w.v_start * w.v_start;
       e[1] += 0.5 * w.mass * w.velocity * w.velocity;
       e[2] += h * w.push * 0.5 * (w.v_start + w.velocity);
+      e[3] += walls->brake(k) * 0.5 * (w.v_start + w.velocity);    // the speed limit works like a driven wall
     }
   for (const auto &c : contacts) {
     const bool wall = c.a >= nall;

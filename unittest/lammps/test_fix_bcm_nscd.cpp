@@ -300,6 +300,39 @@ TEST_F(FixNSCDTest, PouredPileComesToRestAndALidReachesItsStress)
   EXPECT_LT(std::fabs(vec(8 + 5 * 3 + 1)), 0.02);
 }
 
+TEST_F(FixNSCDTest, StressWallWithASpeedLimitApproachesAtItAndThenCarriesItsStress)
+{
+  // a lid of mass 1 at stress 1 over the 8 x 8 box would accelerate at 64; capped at vmax 0.1 it
+  // moves at 0.1 from the first step (64 h > 0.1), then rests on the cube with force sigma A
+  const double h = 0.01, vmax = 0.1, z0 = 1.05;
+  cubes({{0.0, 0.0, 0.5}}, "wall zlo fixed 0.0 wall zhi stress 1.05 1.0 mass 1 vmax 0.1 tol 1e-10",
+        "fix g all gravity 1.0 vector 0 0 -1");
+  run("timestep 0.01\nrun 10 post no");
+  const int lid = 8 + 3;    // the second wall: position, velocity, force
+  EXPECT_NEAR(vec(lid + 1), -vmax, 1e-15);
+  // theta = 0.5: the first step moves by h vmax / 2, the others by h vmax
+  EXPECT_NEAR(vec(lid), z0 - 9.5 * h * vmax, 1e-13);
+  EXPECT_EQ(vec(lid + 2), 0.0);    // not yet on the cube
+  const int E = 8 + 3 * 2;
+  double worst_residual = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    run("run 1 post no");
+    worst_residual = std::max(worst_residual, std::fabs(vec(E + 4)));
+  }
+  // the brake's work is in the account: the balance closes as for the other walls
+  EXPECT_LT(worst_residual, 1e-10);
+  EXPECT_NEAR(vec(lid), 1.0, 1e-6);                // on the cube's top face
+  EXPECT_NEAR(vec(lid + 2), 64.0, 1e-6);           // sigma A
+  EXPECT_NEAR(vec(8 + 2), 65.0, 1e-6);             // the floor: sigma A and the cube's weight
+  EXPECT_LT(std::fabs(vec(lid + 1)), 1e-9);
+  // without the limit the lid hits the cube within the first step instead
+  run("clear");
+  cubes({{0.0, 0.0, 0.5}}, "wall zlo fixed 0.0 wall zhi stress 1.05 1.0 mass 1 tol 1e-10",
+        "fix g all gravity 1.0 vector 0 0 -1");
+  run("timestep 0.01\nrun 10 post no");
+  EXPECT_GT(vec(lid + 2), 0.0);
+}
+
 TEST_F(FixNSCDTest, PackingIsTheSameOnOneRankAndOnAll)
 {
   if (nprocs == 1) GTEST_SKIP() << "compares a run on all ranks with one on rank 0 alone";
@@ -360,6 +393,8 @@ TEST_F(FixNSCDTest, Errors)
   TEST_FAILURE(".*wall face must be.*", command("fix b all bcm/nscd wall top fixed 1.0"););
   TEST_FAILURE(".*wall zlo given twice.*", command("fix b all bcm/nscd wall zlo fixed 0 wall zlo fixed 1"););
   TEST_FAILURE(".*wall mass must be positive.*", command("fix b all bcm/nscd wall zhi stress 5.0 1.0 mass 0"););
+  TEST_FAILURE(".*wall vmax must be a positive speed.*", command("fix b all bcm/nscd wall zhi stress 5.0 1.0 vmax 0"););
+  TEST_FAILURE(".*wall vmax applies to stress walls only.*", command("fix b all bcm/nscd wall zhi fixed 5.0 vmax 1"););
   TEST_FAILURE(".*tol must be positive.*", command("fix b all bcm/nscd tol 0"););
   TEST_FAILURE(".*both integrate the same atoms.*", {
     command("fix n2 all nve/body");
