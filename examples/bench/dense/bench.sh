@@ -27,9 +27,9 @@ for solver in "order random" "order forward groups 20"; do
     -log "$name/log.lammps" -screen none
   echo "== the first 200 steps of the loading, $solver, 1 rank"
   timing "$name/log.lammps" | head -1
-  awk '!/^#/ && NR > 2 {n++; s[n] = $2; if ($2 >= 1000) u++} END {asort(s);
-    printf "    %d steps, %d not converged, sweeps median %d, 99th percentile %d\n", n, u, s[int(n/2)], s[int(0.99*n)]}' \
-    "$name/steps.txt"
+  # sorted by sweeps first (Debian's awk has no asort)
+  awk '!/^#/ && NR > 2 {print $2}' "$name/steps.txt" | sort -n | awk '{s[NR] = $1; if ($1 >= 1000) u++} END {
+    printf "    %d steps, %d not converged, sweeps median %d, 99th percentile %d\n", NR, u, s[int((NR+1)/2)], s[int(0.99*NR)]}'
 done
 slice=1500
 for law in elastic tresca; do
