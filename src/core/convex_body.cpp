@@ -34,7 +34,8 @@ ConvexBody convex_body(const Polyhedron &p, const Vec3 &center)
   for (std::size_t k = 0; k + 1 < half.size(); k += 2) {
     const auto &h0 = half[k], &h1 = half[k + 1];
     const auto &fwd = h0[3] ? h0 : h1, &bwd = h0[3] ? h1 : h0;
-    c.edges.push_back({fwd[0], fwd[1], fwd[2], bwd[2]});
+    c.edges.push_back({fwd[0], fwd[1], fwd[2], bwd[2], c.vertices[fwd[1]] - c.vertices[fwd[0]],
+                       c.normal[fwd[2]].cross(c.normal[bwd[2]])});
   }
   return c;
 }

@@ -11,6 +11,8 @@ struct ConvexBody {
   struct Edge {
     int a, b;      // vertices
     int fa, fb;    // the face where the edge runs a->b, the face where it runs b->a
+    Vec3 dir;      // vertices[b] - vertices[a]
+    Vec3 arc;      // normal[fa] x normal[fb]: the plane of the edge's arc on the Gauss map
   };
   std::vector<Vec3> vertices;
   std::vector<std::vector<int>> faces;

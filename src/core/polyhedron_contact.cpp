@@ -50,19 +50,19 @@ EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
   for (int i = 0; i < int(a.edges.size()); ++i) {
     const auto &ea = a.edges[i];
     const Vec3 &na1 = a.normal[ea.fa], &na2 = a.normal[ea.fb];
-    const Vec3 da = a.vertices[ea.b] - a.vertices[ea.a];
-    const Vec3 pa = a.vertices[ea.a];
+    const Vec3 &axa = ea.arc;
+    const Vec3 &pa = a.vertices[ea.a];
     for (int j = 0; j < int(b.edges.size()); ++j) {
       const auto &eb = b.edges[j];
-      const Vec3 nb1 = -b.normal[eb.fa], nb2 = -b.normal[eb.fb];
-      const Vec3 db = b.vertices[eb.b] - b.vertices[eb.a];
-      // arcs (na1, na2) and (nb1, nb2) on the unit sphere; da is along na1 x na2 up to sign
-      const Vec3 axa = na1.cross(na2), axb = nb1.cross(nb2);
-      const double cba = nb1.dot(axa), dba = nb2.dot(axa), adc = na1.dot(axb), bdc = na2.dot(axb);
+      // arcs (na1, na2) and (nb1, nb2) = (-normal[fa], -normal[fb]) of b on the unit sphere; the
+      // negations cancel in nb1 x nb2 = eb.arc and flip the signs of cba and dba together
+      const Vec3 &axb = eb.arc;
+      const double cba = -b.normal[eb.fa].dot(axa), dba = -b.normal[eb.fb].dot(axa);
+      const double adc = na1.dot(axb), bdc = na2.dot(axb);
       if (!(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0)) continue;
-      Vec3 axis = da.cross(db);
+      Vec3 axis = ea.dir.cross(eb.dir);
       const double len = axis.norm();
-      if (len < 1e-12 * da.norm() * db.norm()) continue;    // parallel edges: a face axis covers them
+      if (len < 1e-12 * ea.dir.norm() * eb.dir.norm()) continue;    // parallel edges: a face axis covers them
       axis /= len;
       if (axis.dot(na1 + na2) < 0.0) axis = -axis;    // into the edge's normal cone: out of A
       const double s = axis.dot(b.vertices[eb.a] - pa);
