@@ -9,6 +9,7 @@ foreach(src ${BCM_LAMMPS_TESTS})
                              ${BCM_LAMMPS_ROOT}/src ${CMAKE_BINARY_DIR}/lammps/styles)
   target_link_libraries(bcm_${name} PRIVATE lammps bcm_core GTest::gmock)
   target_compile_definitions(bcm_${name} PRIVATE BCM_POTENTIALS_DIR="${CMAKE_SOURCE_DIR}/potentials"
+                             BCM_EXAMPLES_DIR="${CMAKE_SOURCE_DIR}/examples"
                              BCM_LMP_BINARY="$<TARGET_FILE:lmp>" BCM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(bcm_${name} lmp)
   set(_wd ${CMAKE_CURRENT_BINARY_DIR}/${name})

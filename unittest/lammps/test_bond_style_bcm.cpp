@@ -291,8 +291,8 @@ TEST_F(BondBCMTest, DensePileHoldsItsBondsAndClosesItsEnergy)
 
 // The compaction protocol (examples/compaction) on 8 grains at eta = 1/16 and 16 MPa: rigid cells
 // and bonds whose stiffness scales with C_t have no other stress scale, so with the time step as
-// eta^(-1/2) (and gravity as eta, to keep it out of the comparison) the runs are the same in
-// sigma / eta. With eta 256 times apart every quantity scales by a power of 2, exactly in floating
+// eta^(-1/2) and velocities as eta^(1/2) (and gravity as eta, to keep it out of the comparison)
+// the runs are the same in sigma / eta. With eta 256 times apart every quantity scales by a power of 2, exactly in floating
 // point, so the runs agree to rounding although a packing is chaotic (at 0.1 and 10 MPa, rounding
 // alone makes e differ by 1% after 900 steps).
 TEST_F(BondBCMTest, CompactionIsTheSameInSigmaOverEta)
@@ -318,8 +318,9 @@ TEST_F(BondBCMTest, CompactionIsTheSameInSigmaOverEta)
         "variable X equal f_nscd[18]\nvariable Y equal f_nscd[21]\nvariable H0 equal f_nscd[24]\n"
         "variable X0 equal ${X}\nvariable Y0 equal ${Y}\nvariable Z0 equal ${H0}\nunfix nscd\n" +
         fmt::format("variable ramp equal {}*(0.01+1.99*elapsed/200)\n", eta) +
-        "fix nscd all bcm/nscd mu 0.4 tol 1e-4 order forward groups 20 wall xlo fixed 0 wall ylo fixed 0 "
-        "wall zlo fixed 0 wall xhi fixed ${X0} wall yhi fixed ${Y0} wall zhi stress ${Z0} v_ramp\n"
+        "fix nscd all bcm/nscd mu 0.4 tol 1e-4 order random sweeps 3000 wall xlo fixed 0 wall ylo fixed 0 "
+        "wall zlo fixed 0 wall xhi fixed ${X0} wall yhi fixed ${Y0} wall zhi stress ${Z0} v_ramp " +
+        fmt::format("vmax {:.17g}\n", 0.01 * std::sqrt(eta / 1e6)) +
         "run 200 post no");
     e[k] = eq("v_X0*v_Y0*f_nscd[24]/c_frag[4]-1");
     eps[k] = eq("(v_Z0-f_nscd[24])/v_Z0");
@@ -335,6 +336,48 @@ TEST_F(BondBCMTest, CompactionIsTheSameInSigmaOverEta)
   EXPECT_NEAR(br[1], br[0], 1e-12);
   EXPECT_EQ(lost_t[1], lost_t[0]);
   EXPECT_EQ(lost_s[1], lost_s[0]);
+}
+
+// examples/compaction/in.compaction itself, shrunk to 8 grains and a few steps: each column of
+// the last line of compaction.csv is what the computes and the fix give at the end of the run,
+// and the cells' volume is what it was when the grains were made
+TEST_F(BondBCMTest, CompactionExampleWritesWhatItsComputesGive)
+{
+  const std::string out = prefix + "compaction";
+  run("variable N index 8\nvariable assemble index 200\nvariable load index 40\nvariable every index 20\n"
+      "variable out index " + out + "\ninclude " BCM_EXAMPLES_DIR "/compaction/in.compaction");
+  std::ifstream csv(out + "/compaction.csv");
+  std::string line, last, title;
+  while (std::getline(csv, line))
+    if (line.rfind("step,", 0) == 0 || line.rfind("# step,", 0) == 0) title = line;
+    else if (!line.empty() && line[0] != '#') last = line;
+  ASSERT_FALSE(last.empty());
+  std::vector<double> row;
+  std::stringstream ss(last);
+  for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+  ASSERT_EQ(row.size(), 15u) << title;
+  EXPECT_EQ(row[0], eq("step"));
+  EXPECT_EQ(row[0], 240.0);
+  const double rel = 1e-6;    // the CSV's %.6e
+  auto near = [&](double value, double expected, const char *what) {
+    EXPECT_NEAR(value, expected, rel * std::fabs(expected) + 1e-300) << what;
+  };
+  near(row[1], eq("time"), "time");
+  near(row[2], eq("v_eps"), "eps_h");
+  near(row[3], eq("f_nscd[26]/(v_X*v_Y)"), "sigma_h");
+  near(row[4], eq("v_sigh/v_eta"), "sigma_h / eta");
+  near(row[5], eq("v_X*v_Y*f_nscd[24]/c_frag[4]-1"), "void ratio");
+  near(row[6], eq("c_frag[3]"), "B_r");
+  near(row[7], eq("c_cb[5]"), "l_t / N_b0");
+  near(row[8], eq("c_cb[6]"), "l_s / N_b0");
+  EXPECT_EQ(row[9], eq("c_frag[1]"));
+  near(row[10], eq("c_ke"), "kinetic");
+  near(row[11], eq("f_nscd[32]"), "elastic");
+  near(row[12], eq("f_nscd[30]"), "dissipated");
+  EXPECT_EQ(row[13], eq("f_nscd[1]"));
+  EXPECT_GT(row[14], 0.0);
+  // the cells' volume is conserved: V_s = mass / density, as made
+  near(eq("c_frag[4]"), eq("mass(all)") / 2650.0, "V_s");
 }
 
 TEST_F(BondBCMTest, Errors)
