@@ -115,9 +115,12 @@ Mat3 BodyBlocks::coupling(const SolverContact &ci, const SolverContact &cj, cons
 
 void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies) const
 {
+  const Vec3 p = c.frame.transpose() * dr;    // world impulse on b, -p on a
   for (int s = 0; s < 2; s++) {
     const int body = s ? c.b : c.a;
-    const Vec6 g = side_map(c, s == 1) * dr;
+    Vec6 g;
+    g.head<3>() = s ? p : Vec3(-p);
+    g.tail<3>() = (s ? c.rb : c.ra).cross(g.head<3>());
     SolverBody &self = bodies[body];
     self.dp += g.head<3>();
     self.dl += g.tail<3>();
@@ -127,7 +130,14 @@ void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vect
       self.w += self.inv_inertia * g.tail<3>();
       continue;
     }
-    add_to_cells(blocks[bl].cells, blocks[bl].Kinv.middleCols<6>(6 * slot[body]) * g, bodies);
+    // the block's response K^-1 H dr, cell by cell: fixed-size products, no temporary vector
+    const Block &blk = blocks[bl];
+    const int col = 6 * slot[body];
+    for (int k = 0; k < int(blk.cells.size()); k++) {
+      SolverBody &m = bodies[blk.cells[k]];
+      m.v.noalias() += blk.Kinv.block<3, 6>(6 * k, col) * g;
+      m.w.noalias() += blk.Kinv.block<3, 6>(6 * k + 3, col) * g;
+    }
   }
 }
 
