@@ -4,6 +4,8 @@
 #   examples/grains     create_grains: 1 grain and 20 grains as VTK files and PNG pictures
 #   examples/diametral  one grain of 10 bonded cells crushed between plates: force.txt,
 #                       force.png (plate force and lost bonds vs time), fragments.*.vtk
+#   examples/compaction the paper's uniaxial compaction on 27 grains of 10 cells (about 15
+#                       minutes): out/compaction.csv, the paper's Figs 2-6 as PNG, cells.*.vtk
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 lmp=$("$top/tools/build.sh" | tail -n 1)
@@ -31,3 +33,13 @@ $py peak.py force.txt | tee peak.txt
 last=$(ls fragments.*.vtk | sort -t. -k2 -n | tail -n 1)
 $py "$top/tools/bcm_render.py" "$last" fragments.png --title "fragments ($last)"
 echo "example: outputs in $top/examples/diametral (force.txt, peak.txt, force.png, bonds.png, broken.txt, fragments.*.vtk)"
+
+cd "$top/examples/compaction"
+rm -rf out && mkdir -p out
+mpirun -np 2 "$lmp" -in in.compaction -var out out -log out/log.compaction
+$py plot.py out | tee out/summary.txt
+first=$(ls out/cells.*.vtk | sort -t. -k2 -n | head -n 1)
+last=$(ls out/cells.*.vtk | sort -t. -k2 -n | tail -n 1)
+$py "$top/tools/bcm_render.py" "$first" out/sample_start.png --colour fragment --title "sigma_h = 0.01 C_t (cells by fragment)"
+$py "$top/tools/bcm_render.py" "$last" out/sample_end.png --colour fragment --title "end of the ramp (cells by fragment)"
+echo "example: outputs in $top/examples/compaction/out (compaction.csv, stages.txt, void_ratio.png, sizes.png, breakage.png, bonds.png, sample_start.png, sample_end.png, cells.*.vtk)"

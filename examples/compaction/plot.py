@@ -3,7 +3,8 @@
 
   plot.py out-folder [out-folder ...]     (one folder per run, e.g. one per eta)
 
-writes, in the first folder: void_ratio.png (Fig. 3: e vs sigma_h / eta), sizes.png (Fig. 4:
+writes, in the first folder: void_ratio.png (Fig. 3: e vs sigma_h / sigma_r, sigma_r = 1 MPa, and
+vs sigma_h / eta; sigma_h the largest stress carried so far), sizes.png (Fig. 4:
 h(d) at the strains reached among 0, 0.05, 0.1, 0.15, 0.18, with h*), breakage.png (Fig. 5:
 B_r vs eps_h) and bonds.png (Fig. 6: l_t / N_b0 and l_s / N_b0 vs sigma_h / eta); prints the
 final values of each run."""
@@ -25,6 +26,14 @@ def read_csv(path):
     return {n: [r[k] for r in rows] for k, n in enumerate(names)}
 
 
+def running_max(values):
+    out, m = [], 0.0
+    for v in values:
+        m = max(m, v)
+        out.append(m)
+    return out
+
+
 def read_sizes(path):
     """(d, V) of every fragment of a dump local snapshot"""
     out = []
@@ -42,13 +51,25 @@ def main(folders):
     runs = [(f, read_csv(os.path.join(f, "compaction.csv"))) for f in folders]
     first = folders[0]
 
-    fig, ax = plt.subplots()
+    # the top wall's speed is capped: where grains collapse under it, the stress it measures
+    # drops for a while; the curves use the largest stress carried so far, as an oedometer's
+    # applied load
     for f, r in runs:
-        ax.plot(r["sigma_h_over_eta"], r["e"], label=os.path.basename(os.path.normpath(f)))
-    ax.set_xlabel("sigma_h / eta")
-    ax.set_ylabel("void ratio e")
-    ax.set_xscale("symlog", linthresh=0.01)
-    ax.legend()
+        r["carried"] = running_max(r["sigma_h"])
+        eta = [s / x for s, x in zip(r["sigma_h"], r["sigma_h_over_eta"]) if x > 0]
+        r["eta"] = eta[-1] if eta else 1e6
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for f, r in runs:
+        name = os.path.basename(os.path.normpath(f))
+        ax1.plot([s / 1e6 for s in r["carried"]], r["e"], label=name)
+        ax2.plot([s / r["eta"] for s in r["carried"]], r["e"], label=name)
+    ax1.set_xlabel("sigma_h / sigma_r (sigma_r = 1 MPa)")
+    ax2.set_xlabel("sigma_h / eta")
+    for ax in (ax1, ax2):
+        ax.set_ylabel("void ratio e")
+        ax.set_xscale("log")
+        ax.legend()
+    fig.tight_layout()
     fig.savefig(os.path.join(first, "void_ratio.png"), dpi=120)
 
     fig, ax = plt.subplots()
@@ -62,8 +83,9 @@ def main(folders):
     fig, ax = plt.subplots()
     for f, r in runs:
         name = os.path.basename(os.path.normpath(f))
-        ax.plot(r["sigma_h_over_eta"], r["lt_over_Nb0"], "--", label=name + " tension")
-        ax.plot(r["sigma_h_over_eta"], r["ls_over_Nb0"], label=name + " shear")
+        carried = [x / r["eta"] for x in r["carried"]]
+        ax.plot(carried, r["lt_over_Nb0"], "--", label=name + " tension")
+        ax.plot(carried, r["ls_over_Nb0"], label=name + " shear")
     ax.set_xlabel("sigma_h / eta")
     ax.set_ylabel("bonds lost / N_b0")
     ax.legend()
@@ -102,11 +124,13 @@ def main(folders):
     fig.savefig(os.path.join(first, "sizes.png"), dpi=120)
 
     for f, r in runs:
-        print(f"{f}: {len(r['step'])} rows; final sigma_h/eta {r['sigma_h_over_eta'][-1]:.3f}, eps_h "
-              f"{r['eps_h'][-1]:.4f}, e {r['e'][-1]:.4f} (from {r['e'][0]:.4f}), B_r {r['B_r'][-1]:.4f}, "
-              f"l_t/N_b0 {r['lt_over_Nb0'][-1]:.4f}, l_s/N_b0 {r['ls_over_Nb0'][-1]:.4f}, "
-              f"fragments {int(r['fragments'][-1])}"
-              + (f", largest inertial number {max(r['inertial']):.2e}" if "inertial" in r else ""))
+        loaded = [i for s, i in zip(r["sigma_h_over_eta"], r.get("inertial", [])) if s > 0.01]
+        print(f"{f}: {len(r['step'])} rows; largest sigma_h/eta {r['carried'][-1] / r['eta']:.3f} (final "
+              f"{r['sigma_h_over_eta'][-1]:.3f}), eps_h {r['eps_h'][-1]:.4f}, e {r['e'][-1]:.4f} (from "
+              f"{r['e'][0]:.4f}), B_r {r['B_r'][-1]:.4f}, l_t/N_b0 {r['lt_over_Nb0'][-1]:.4f}, l_s/N_b0 "
+              f"{r['ls_over_Nb0'][-1]:.4f}, fragments {int(r['fragments'][-1])}"
+              + (f", largest inertial number while the wall carries more than 0.01 eta {max(loaded):.2e}"
+                 if loaded else ""))
 
 
 if __name__ == "__main__":

@@ -357,7 +357,7 @@ TEST_F(BondBCMTest, CompactionExampleWritesWhatItsComputesGive)
   for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
   ASSERT_EQ(row.size(), 15u) << title;
   EXPECT_EQ(row[0], eq("step"));
-  EXPECT_EQ(row[0], 240.0);
+  EXPECT_EQ(row[0], 40.0);    // stage 3 counts from 0
   const double rel = 1e-6;    // the CSV's %.6e
   auto near = [&](double value, double expected, const char *what) {
     EXPECT_NEAR(value, expected, rel * std::fabs(expected) + 1e-300) << what;
