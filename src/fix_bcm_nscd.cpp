@@ -437,14 +437,19 @@ void FixBCMNSCD::final_integrate()
 
 void FixBCMNSCD::post_run()
 {
-  if (comm->me != 0 || nsteps == 0) return;
+  if (nsteps == 0) return;
+  // what this fix and its contact history hold, over all ranks, per cell
+  double mine[2] = {memory_usage() + history->memory_usage(), double(atom->nlocal)}, all[2];
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me != 0) return;
   const double per_point = total_point_sweeps > 0 ? 1e9 * time_solve / double(total_point_sweeps) : 0.0;
   const double per_cell = total_cells > 0 ? 1e6 * time_detect / double(total_cells) : 0.0;
   utils::logmesg(lmp,
                  "Fix bcm/nscd {}: {} steps, {:.1f} sweeps per step, {} not converged; time per step {:.4g} s "
-                 "(detection {:.3g} us per cell, solve {:.3g} ns per contact point per sweep)\n",
+                 "(detection {:.3g} us per cell, solve {:.3g} ns per contact point per sweep); "
+                 "memory {:.0f} bytes per cell\n",
                  id, nsteps, double(total_sweeps) / nsteps, nonconverged, (time_detect + time_solve) / nsteps,
-                 per_cell, per_point);
+                 per_cell, per_point, all[1] > 0.0 ? all[0] / all[1] : 0.0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -528,8 +533,12 @@ void FixBCMNSCD::restart(char *buf)
 double FixBCMNSCD::memory_usage()
 {
   double bytes = double(bodies.capacity() * sizeof(bcm::SolverBody));
+  bytes += double((inv_mass0.capacity() + inv_inertia0.capacity()) * sizeof(bcm::Mat3));
+  bytes += double((xm.capacity() + v_start.capacity() + w_start.capacity()) * sizeof(bcm::Vec3));
+  bytes += double(qm.capacity() * sizeof(bcm::Quat) + shaped.capacity());
+  bytes += double((shapes.capacity() - shapes.size()) * sizeof(bcm::ConvexBody));
+  for (const auto &b : shapes) bytes += bcm::memory_bytes(b);
   bytes += double(contacts.capacity() * sizeof(bcm::SolverContact));
-  bytes += double(point_info.capacity() * sizeof(PointInfo));
-  bytes += double(shapes.capacity() * sizeof(bcm::ConvexBody));
-  return bytes;
+  bytes += double(point_info.capacity() * sizeof(PointInfo) + bond_info.capacity() * sizeof(BondInfo));
+  return bytes + blocks.memory_bytes();
 }

@@ -1,23 +1,56 @@
 #!/usr/bin/env bash
-# Benchmark of fix bcm/nscd: 1,250 and 10,000 cells (grains of 10 cells under a loaded lid),
-# one MPI rank; prints per sample: cells, contact points, sweeps per step, time per step,
-# ns per contact point per sweep, detection us per cell.
-#   examples/bench/bench.sh [lmp]
+# Benchmark of fix bcm/nscd, one MPI rank:
+#   - in.bench: 1,250 and 10,000 cells (grains of 10 cells under a loaded lid, 100 sweeps a step);
+#   - dense: the deposited sample of dense/in.dense (125 glued grains) tiled 3 x 3 (11,250 cells,
+#     1,125 grains), its first loading steps at tol 1e-4 (dense/in.load); only if that sample
+#     exists (run dense/bench.sh, or in.dense alone, first).
+# Prints per sample and per build: cells, contact points, sweeps per step, time per step,
+# ns per contact point per sweep, detection us per cell, and the memory fix bcm/nscd reports.
+# With several builds (each an lmp command, quoted if it has words), their runs alternate
+# sample by sample, so that old and new are measured side by side on a noisy machine:
+#   examples/bench/bench.sh [lmp ...]
+#   examples/bench/bench.sh build/lmp "env LD_LIBRARY_PATH=old/build old/build/lmp"
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-lmp=${1:-$("$here/../../tools/build.sh" | tail -n 1)}
+if [ $# -eq 0 ]; then set -- "$("$here/../../tools/build.sh" | tail -n 1)"; fi
 cd "$here"
-printf "%8s %10s %8s %12s %14s %14s\n" cells points sweeps "s/step" "ns/pt/sweep" "us/cell detect"
-for case in "125 10" "1000 3"; do
-  set -- $case
-  "$lmp" -in in.bench -var ngrains "$1" -var steps "$2" -log "log.bench.$1" -screen none
-  points=$(awk '/^ *Step/{getline; while ($1 ~ /^[0-9]+$/) {p=$4; getline}} END{print p}' "log.bench.$1")
-  awk -v cells=$(( $1 * 10 )) -v points="$points" '/^Fix bcm\/nscd/ {
-        for (i = 1; i <= NF; i++) {
-          if ($i == "sweeps" && $(i+1) == "per") sweeps = $(i-1);
-          if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") tps = $(i+1);
-          if ($i == "us") det = $(i-1);
-          if ($i == "ns") ns = $(i-1);
-        }
-        printf "%8d %10d %8s %12s %14s %14s\n", cells, points, sweeps, tps, ns, det }' "log.bench.$1"
+sample=${BCM_DENSE_SAMPLE:-$here/dense/np1/deposited.restart}
+row() {    # label cells log
+  awk -v label="$1" -v cells="$2" '
+    /^ *Step/ {inrun = 1; for (i = 1; i <= NF; i++) if ($i == "v_points" || $i == "f_nscd[4]") col = i; next}
+    inrun && $1 ~ /^[0-9]+$/ && col {points = $col}
+    /^Loop time/ {inrun = 0}
+    /^Fix bcm\/nscd/ {
+      for (i = 1; i <= NF; i++) {
+        if ($i == "sweeps" && $(i+1) == "per") sweeps = $(i-1);
+        if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") tps = $(i+1);
+        if ($i == "us") det = $(i-1);
+        if ($i == "ns") ns = $(i-1);
+        if ($i == "bytes") mem = $(i-1);
+      }
+    }
+
+    END {printf "%-10s %8d %10s %8s %10s %12s %14s %12s\n", label, cells, points, sweeps, tps, ns, det, mem}' "$3"
+}
+printf "%-10s %8s %10s %8s %10s %12s %14s %12s\n" build cells points sweeps "s/step" "ns/pt/sweep" "us/cell detect" "bytes/cell"
+cases=("125 10" "1000 3")
+[ -f "$sample" ] && cases+=("dense 20")
+for case in "${cases[@]}"; do
+  set -- $case "${@}"
+  name=$1 steps=$2
+  shift 2
+  b=0
+  for lmp in "$@"; do
+    b=$((b + 1))
+    log=log.bench.$name.$b
+    if [ "$name" = dense ]; then
+      rm -rf "out.dense.$b"
+      $lmp -in dense/in.load -var sample "$sample" -var tiles 3 -var tiler dense/tile.py -var steps "$steps" \
+        -var out "out.dense.$b" -log "$log" -screen none
+      row "$b" 11250 "$log"
+    else
+      $lmp -in in.bench -var ngrains "$name" -var steps "$steps" -log "$log" -screen none
+      row "$b" $((name * 10)) "$log"
+    fi
+  done
 done

@@ -182,4 +182,12 @@ void prepare_points(std::vector<SolverContact> &points, const std::vector<Solver
     c.Winv = c.W.inverse();
   }
 }
+double BodyBlocks::memory_bytes() const
+{
+  double bytes = double((block.capacity() + slot.capacity()) * sizeof(int) + blocks.capacity() * sizeof(Block));
+  for (const Block &b : blocks)
+    bytes += double((b.cells.capacity() + b.elastic.capacity()) * sizeof(int) + b.Kinv.size() * sizeof(double));
+  return bytes;
+}
+
 }    // namespace bcm

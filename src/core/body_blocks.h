@@ -49,6 +49,9 @@ class BodyBlocks {
   // between ranks a block's cells exchange velocity changes.)
   void update_elastic(std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies) const;
 
+  // bytes held (the K^-1 of every block, their index lists)
+  double memory_bytes() const;
+
  private:
   struct Block {
     std::vector<int> cells;      // body indices; cell k has rows 6k..6k+5 (v, then w)

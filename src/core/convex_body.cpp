@@ -40,4 +40,13 @@ ConvexBody convex_body(const Polyhedron &p, const Vec3 &center)
   return c;
 }
 
+double memory_bytes(const ConvexBody &b)
+{
+  double bytes = double(sizeof(ConvexBody) + b.vertices.capacity() * sizeof(Vec3));
+  bytes += double(b.faces.capacity() * sizeof(std::vector<int>));
+  for (const auto &f : b.faces) bytes += double(f.capacity() * sizeof(int));
+  bytes += double(b.normal.capacity() * sizeof(Vec3) + (b.offset.capacity() + b.area.capacity()) * sizeof(double));
+  return bytes + double(b.edges.capacity() * sizeof(ConvexBody::Edge));
+}
+
 }    // namespace bcm

@@ -24,6 +24,9 @@ struct ConvexBody {
   double radius = 0.0;           // bounding radius about center
 };
 
+// bytes held by b's arrays, itself included
+double memory_bytes(const ConvexBody &b);
+
 // `shape` in the world frame; `center` a point inside it (the cell's centroid)
 ConvexBody convex_body(const Polyhedron &shape, const Vec3 &center);
 

@@ -6,6 +6,8 @@
 namespace bcm {
 namespace {
 
+using Vec2 = Eigen::Vector2d;
+
 // on the cone surface, r = r_n (mu cos phi, mu sin phi, 1): r_n from U_n = 0, and the residual
 // of "U_t antiparallel to r_t": g = U_t x e(phi) (zero when parallel), h = U_t . e(phi) (< 0)
 struct SlideTrial {
@@ -24,6 +26,44 @@ SlideTrial slide_trial(const Mat3 &W, const Vec3 &b, double mu, double phi)
   s.g = u.x() * std::sin(phi) - u.y() * std::cos(phi);
   s.h = u.x() * std::cos(phi) + u.y() * std::sin(phi);
   return s;
+}
+
+// the trial along the unit tangent direction e; the same quantities as slide_trial without
+// trigonometry
+SlideTrial slide_trial(const Mat3 &W, const Vec3 &b, double mu, const Vec2 &e)
+{
+  const Vec3 d(mu * e.x(), mu * e.y(), 1.0);
+  const Vec3 wd = W * d;
+  SlideTrial s;
+  s.rn = wd.z() > 0.0 ? -b.z() / wd.z() : -1.0;
+  s.r = s.rn * d;
+  const Vec3 u = b + W * s.r;
+  s.g = u.x() * e.y() - u.y() * e.x();
+  s.h = u.x() * e.x() + u.y() * e.y();
+  return s;
+}
+
+// secant steps on t, the direction e(t) = (e0 + t e0_perp) / |.| (the half circle around e0): the
+// slide direction is next to the stick trial's, and the map from t to the angle is monotone, so
+// this is the secant on the angle without its sines and cosines
+bool slide_near(const Mat3 &W, const Vec3 &b, double mu, const Vec2 &e0, Vec3 &r)
+{
+  const Vec2 p0(-e0.y(), e0.x());
+  auto along = [&](double t) { return Vec2((e0 + t * p0) / std::sqrt(1.0 + t * t)); };
+  double t0 = 0.0, t1 = 1e-3;
+  SlideTrial s0 = slide_trial(W, b, mu, e0), s1 = slide_trial(W, b, mu, along(t1));
+  for (int it = 0; it < 12 && std::fabs(s1.g - s0.g) > 0.0; ++it) {
+    const double t2 = t1 - s1.g * (t1 - t0) / (s1.g - s0.g);
+    t0 = t1, s0 = s1, t1 = t2, s1 = slide_trial(W, b, mu, along(t1));
+    if (std::fabs(s1.g) <= 1e-14 * (std::fabs(s1.h) + std::fabs(b.z()) + 1e-300)) {
+      if (s1.rn >= 0.0 && s1.h <= 0.0) {
+        r = s1.r;
+        return true;
+      }
+      return false;
+    }
+  }
+  return false;
 }
 
 bool refine(const Mat3 &W, const Vec3 &b, double mu, double lo, double hi, SlideTrial glo, Vec3 &r)
@@ -66,24 +106,14 @@ ContactStatus signorini_coulomb(const Mat3 &W, const Mat3 &Winv, const Vec3 &b, 
     r = rs;
     return ContactStatus::stick;
   }
-  // slide: first a few Newton-secant steps from the stick trial's direction, then a bracketed
+  // slide: first a few secant steps on the direction from the stick trial's, then a bracketed
   // search over the whole circle of directions
-  const double phi0 = std::atan2(rs.y(), rs.x());
-  {
-    double p0 = phi0, p1 = phi0 + 1e-3;
-    SlideTrial s0 = slide_trial(W, b, mu, p0), s1 = slide_trial(W, b, mu, p1);
-    for (int it = 0; it < 12 && std::fabs(s1.g - s0.g) > 0.0; ++it) {
-      const double p2 = p1 - s1.g * (p1 - p0) / (s1.g - s0.g);
-      p0 = p1, s0 = s1, p1 = p2, s1 = slide_trial(W, b, mu, p1);
-      if (std::fabs(s1.g) <= 1e-14 * (std::fabs(s1.h) + std::fabs(b.z()) + 1e-300)) {
-        if (s1.rn >= 0.0 && s1.h <= 0.0) {
-          r = s1.r;
-          return ContactStatus::slide;
-        }
-        break;
-      }
-    }
+  const double rst = std::hypot(rs.x(), rs.y());
+  if (rst > 0.0) {
+    const Vec2 e0(rs.x() / rst, rs.y() / rst);
+    if (slide_near(W, b, mu, e0, r)) return ContactStatus::slide;
   }
+  const double phi0 = std::atan2(rs.y(), rs.x());
   constexpr int NSAMPLE = 36;
   SlideTrial prev = slide_trial(W, b, mu, phi0);
   for (int k = 1; k <= NSAMPLE; ++k) {
