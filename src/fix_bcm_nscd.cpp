@@ -216,6 +216,7 @@ void FixBCMNSCD::init_list(int, NeighList *ptr)
 
 void FixBCMNSCD::setup(int)
 {
+  body_frame.clear();    // the cells' shapes are read again at the start of every run
   walls->setup(groupbit);
   if (bond) {
     cells->check_face_neighbors();
@@ -538,6 +539,7 @@ double FixBCMNSCD::memory_usage()
   bytes += double(qm.capacity() * sizeof(bcm::Quat) + shaped.capacity());
   bytes += double((shapes.capacity() - shapes.size()) * sizeof(bcm::ConvexBody));
   for (const auto &b : shapes) bytes += bcm::memory_bytes(b);
+  for (const auto &kv : body_frame) bytes += bcm::memory_bytes(kv.second);
   bytes += double(contacts.capacity() * sizeof(bcm::SolverContact));
   bytes += double(point_info.capacity() * sizeof(PointInfo) + bond_info.capacity() * sizeof(BondInfo));
   return bytes + blocks.memory_bytes();

@@ -26,6 +26,7 @@ FixStyle(bcm/nscd,FixBCMNSCD);
 #include "core/polyhedron_contact.h"
 
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -81,6 +82,7 @@ class FixBCMNSCD : public Fix {
   std::vector<bcm::Quat> qm;
   std::vector<bcm::ConvexBody> shapes;               // at the predicted configuration, on demand
   std::vector<char> shaped;
+  std::unordered_map<tagint, bcm::ConvexBody> body_frame;    // per cell ID, built on first use
   std::vector<bcm::SolverContact> contacts;
   struct PointInfo {
     double gap;

@@ -36,7 +36,11 @@ constexpr double BOND_DRIFT_GAIN = 0.2;    // fraction of an opened bond face cl
 const bcm::ConvexBody &FixBCMNSCD::shape(int i)
 {
   if (!shaped[i]) {
-    shapes[i] = bcm::convex_body(bcm::transformed(cells->body_shape(atom->body[i]), qm[i], xm[i]), xm[i]);
+    // a cell's shape never changes: its faces and edges are built once, in its body frame
+    auto it = body_frame.find(atom->tag[i]);
+    if (it == body_frame.end())
+      it = body_frame.emplace(atom->tag[i], bcm::convex_body(cells->body_shape(atom->body[i]), Vec3::Zero())).first;
+    bcm::place(it->second, qm[i].normalized().toRotationMatrix(), xm[i], shapes[i]);
     shaped[i] = 1;
   }
   return shapes[i];

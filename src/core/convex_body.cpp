@@ -40,6 +40,29 @@ ConvexBody convex_body(const Polyhedron &p, const Vec3 &center)
   return c;
 }
 
+void place(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out)
+{
+  const std::size_t nv = body.vertices.size(), nf = body.faces.size(), ne = body.edges.size();
+  out.vertices.resize(nv);
+  for (std::size_t k = 0; k < nv; ++k) out.vertices[k] = R * body.vertices[k] + x;
+  out.faces.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) out.faces[f].assign(body.faces[f].begin(), body.faces[f].end());
+  out.normal.resize(nf);
+  out.offset.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    out.normal[f] = R * body.normal[f];
+    out.offset[f] = body.offset[f] + out.normal[f].dot(x);
+  }
+  out.area.assign(body.area.begin(), body.area.end());
+  out.edges.resize(ne);
+  for (std::size_t k = 0; k < ne; ++k) {
+    const ConvexBody::Edge &e = body.edges[k];
+    out.edges[k] = {e.a, e.b, e.fa, e.fb, R * e.dir, R * e.arc};
+  }
+  out.center = R * body.center + x;
+  out.radius = body.radius;
+}
+
 double memory_bytes(const ConvexBody &b)
 {
   double bytes = double(sizeof(ConvexBody) + b.vertices.capacity() * sizeof(Vec3));

@@ -30,6 +30,11 @@ double memory_bytes(const ConvexBody &b);
 // `shape` in the world frame; `center` a point inside it (the cell's centroid)
 ConvexBody convex_body(const Polyhedron &shape, const Vec3 &center);
 
+// `body` (built in its body frame, centred on the origin) turned by R and moved to x: the same as
+// convex_body of the placed shape, up to rounding, without rebuilding its faces and edges; out's
+// arrays are reused, so that placing every cell at every step allocates nothing
+void place(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out);
+
 }    // namespace bcm
 
 #endif

@@ -167,3 +167,41 @@ TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxis)
   }
   EXPECT_GT(deep, 100);
 }
+
+TEST(ConvexBody, PlacedFromItsBodyFrameIsTheBodyBuiltWhereItIs)
+{
+  // what the detection uses at every step (place) against building the placed shape anew
+  Rng rng(21);
+  for (int t = 0; t < 50; ++t) {
+    std::vector<Vec3> pts;
+    for (int k = 0; k < 20; ++k) pts.push_back(0.5 * unit_vector(rng));
+    Polyhedron hull = convex_hull(pts);
+    const Vec3 c0 = mass_properties(hull).centroid;
+    for (Vec3 &v : hull.vertices) v -= c0;
+    const ConvexBody body = convex_body(hull, Vec3::Zero());
+    const Quat q = random_rotation(rng);
+    const Vec3 x = uniform(rng, 0.0, 3.0) * unit_vector(rng);
+    const ConvexBody built = convex_body(transformed(hull, q, x), x);
+    ConvexBody placed = built;    // arrays of the right size already: reused
+    if (t % 2) placed = ConvexBody();
+    place(body, q.toRotationMatrix(), x, placed);
+    ASSERT_EQ(placed.vertices.size(), built.vertices.size());
+    ASSERT_EQ(placed.edges.size(), built.edges.size());
+    EXPECT_EQ(placed.faces, built.faces);
+    for (std::size_t k = 0; k < built.vertices.size(); ++k)
+      EXPECT_LT((placed.vertices[k] - built.vertices[k]).norm(), 1e-13);
+    for (std::size_t f = 0; f < built.faces.size(); ++f) {
+      EXPECT_LT((placed.normal[f] - built.normal[f]).norm(), 1e-13);
+      EXPECT_NEAR(placed.offset[f], built.offset[f], 1e-13);    // |x| up to 3
+      EXPECT_NEAR(placed.area[f], built.area[f], 1e-14);
+    }
+    for (std::size_t k = 0; k < built.edges.size(); ++k) {
+      const auto &e = placed.edges[k], &g = built.edges[k];
+      EXPECT_TRUE(e.a == g.a && e.b == g.b && e.fa == g.fa && e.fb == g.fb);
+      EXPECT_LT((e.dir - g.dir).norm(), 1e-14);
+      EXPECT_LT((e.arc - g.arc).norm(), 1e-13);
+    }
+    EXPECT_LT((placed.center - x).norm(), 1e-15);
+    EXPECT_NEAR(placed.radius, built.radius, 1e-14);
+  }
+}
