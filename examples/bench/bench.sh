@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Benchmark of fix bcm/nscd, one MPI rank:
 #   - in.bench: 1,250 and 10,000 cells (grains of 10 cells under a loaded lid, 100 sweeps a step);
-#   - dense: the deposited sample of dense/in.dense (125 glued grains) tiled 3 x 3 (11,250 cells,
-#     1,125 grains), its first loading steps at tol 1e-4 (dense/in.load); only if that sample
-#     exists (run dense/bench.sh, or in.dense alone, first).
+#   - dense: the deposited sample of dense/in.dense (125 glued grains, 1,250 cells), alone and
+#     tiled 3 x 3 (11,250 cells) and 6 x 6 (45,000 cells), its first loading steps at tol 1e-4
+#     (dense/in.load): how time and memory grow with the sample; only if that sample exists (run
+#     dense/bench.sh, or in.dense alone, first; BCM_DENSE_SAMPLE names another).
 # Prints per sample and per build: cells, contact points, sweeps per step, time per step,
 # ns per contact point per sweep, detection us per cell, and the memory fix bcm/nscd reports.
+# Then the dense case on 1, 2 and 4 ranks (BCM_BENCH_RANKS) with the first build: time per
+# step, speed-up over 1 rank, sweeps per step, and where the lid and the mean cell height end.
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
 # sample by sample, so that old and new are measured side by side on a noisy machine:
 #   examples/bench/bench.sh [lmp ...]
@@ -34,7 +37,7 @@ row() {    # label cells log
 }
 printf "%-10s %8s %10s %8s %10s %12s %14s %12s\n" build cells points sweeps "s/step" "ns/pt/sweep" "us/cell detect" "bytes/cell"
 cases=("125 10" "1000 3")
-[ -f "$sample" ] && cases+=("dense 20")
+[ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 10")
 for case in "${cases[@]}"; do
   set -- $case "${@}"
   name=$1 steps=$2
@@ -43,14 +46,35 @@ for case in "${cases[@]}"; do
   for lmp in "$@"; do
     b=$((b + 1))
     log=log.bench.$name.$b
-    if [ "$name" = dense ]; then
-      rm -rf "out.dense.$b"
-      $lmp -in dense/in.load -var sample "$sample" -var tiles 3 -var tiler dense/tile.py -var steps "$steps" \
-        -var out "out.dense.$b" -log "$log" -screen none
-      row "$b" 11250 "$log"
+    if [ "${name#dense}" != "$name" ]; then
+      tiles=${name#dense}
+      rm -rf "out.$name.$b"
+      $lmp -in dense/in.load -var sample "$sample" -var tiles "$tiles" -var tiler dense/tile.py -var steps "$steps" \
+        -var out "out.$name.$b" -log "$log" -screen none
+      row "$b" $((1250 * tiles * tiles)) "$log"
     else
       $lmp -in in.bench -var ngrains "$name" -var steps "$steps" -log "$log" -screen none
       row "$b" $((name * 10)) "$log"
     fi
   done
+done
+[ -f "$sample" ] || exit 0
+echo
+echo "dense, 11,250 cells, 20 loading steps, build 1 on N ranks"
+printf "%6s %10s %9s %8s %14s %14s\n" ranks "s/step" speed-up sweeps "lid z (m)" "mean z (m)"
+lmp=$1
+t1=""
+for np in ${BCM_BENCH_RANKS:-1 2 4}; do
+  log=log.bench.ranks.$np
+  rm -rf "out.dense3.np$np"
+  mpirun -np "$np" $lmp -in dense/in.load -var sample "$sample" -var tiles 3 -var tiler dense/tile.py -var steps 20 \
+    -var out "out.dense3.np$np" -log "$log" -screen none
+  awk -v np="$np" -v t1="$t1" '
+    /^ *Step/ {for (i = 1; i <= NF; i++) {if ($i == "f_nscd[24]") cz = i; if ($i == "v_zbar") cm = i}; next}
+    cz && $1 ~ /^[0-9]+$/ {lid = $cz; zbar = $cm}
+    /^Fix bcm\/nscd/ {for (i = 1; i <= NF; i++) {
+        if ($i == "sweeps" && $(i+1) == "per") sweeps = $(i-1);
+        if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") tps = $(i+1)}}
+    END {printf "%6d %10s %9.2f %8s %14s %14s\n", np, tps, (t1 == "" ? 1 : t1 / tps), sweeps, lid, zbar}' "$log"
+  [ -n "$t1" ] || t1=$(awk '/^Fix bcm\/nscd/ {for (i = 1; i <= NF; i++) if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") print $(i+1)}' "$log")
 done
