@@ -54,7 +54,8 @@ Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
 FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), walls(new BCMWalls(lmp, "bcm/nscd")), history(nullptr), cells(nullptr), bond(nullptr),
     list(nullptr), cutoff(0.0), last_sweeps(0), last_contacts(0), last_points(0), last_residual(0.0),
-    last_min_gap(0.0), nonconverged(0), nsteps(0), total_sweeps(0), total_point_sweeps(0), total_cells(0),
+    last_min_gap(0.0), nonconverged(0), nsteps(0), total_sweeps(0), total_point_sweeps(0), total_swept_sweeps(0), last_swept(0),
+    total_cells(0),
     time_detect(0.0), time_solve(0.0), warnings(0)
 {
   Settings &s = settings;
@@ -260,6 +261,7 @@ void FixBCMNSCD::post_force(int)
   nsteps++;
   total_sweeps += res.sweeps;
   total_point_sweeps += bigint(res.sweeps) * last_points;
+  total_swept_sweeps += bigint(res.sweeps) * last_swept;
   total_cells += atom->natoms;
 }
 
@@ -344,14 +346,16 @@ bcm::NlgsResult FixBCMNSCD::solve()
   double gmin = 0.0;    // deepest interpenetration at the detection configuration
   for (const auto &p : point_info) gmin = std::min(gmin, p.gap);
   MPI_Allreduce(&gmin, &last_min_gap, 1, MPI_DOUBLE, MPI_MIN, world);
-  bigint npoints = contacts.size(), npoints_all;
-  MPI_Allreduce(&npoints, &npoints_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  last_points = int(npoints_all);
+  bigint npoints[2] = {bigint(contacts.size()), 0}, npoints_all[2];
+  for (const auto &c : contacts) npoints[1] += !blocks.solves(c);
+  MPI_Allreduce(npoints, npoints_all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  last_points = int(npoints_all[0]);
+  last_swept = npoints_all[1];
 
   bcm::NlgsOptions opt = settings.nlgs;
   opt.seed = std::uint64_t(settings.seed) * 1000003ULL + std::uint64_t(comm->me);
   opt.stream_index = update->ntimestep;
-  return bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all, &blocks);
+  return bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all[0], &blocks);
 }
 
 // the new velocities; L = I_m w
@@ -444,13 +448,14 @@ void FixBCMNSCD::post_run()
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
   const double per_point = total_point_sweeps > 0 ? 1e9 * time_solve / double(total_point_sweeps) : 0.0;
+  const double per_swept = total_swept_sweeps > 0 ? 1e9 * time_solve / double(total_swept_sweeps) : 0.0;
   const double per_cell = total_cells > 0 ? 1e6 * time_detect / double(total_cells) : 0.0;
   utils::logmesg(lmp,
                  "Fix bcm/nscd {}: {} steps, {:.1f} sweeps per step, {} not converged; time per step {:.4g} s "
-                 "(detection {:.3g} us per cell, solve {:.3g} ns per contact point per sweep); "
-                 "memory {:.0f} bytes per cell\n",
+                 "(detection {:.3g} us per cell, solve {:.3g} ns per contact point per sweep, {:.3g} per swept "
+                 "point); memory {:.0f} bytes per cell\n",
                  id, nsteps, double(total_sweeps) / nsteps, nonconverged, (time_detect + time_solve) / nsteps,
-                 per_cell, per_point, all[1] > 0.0 ? all[0] / all[1] : 0.0);
+                 per_cell, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -6,7 +6,9 @@
 #     (dense/in.load): how time and memory grow with the sample; only if that sample exists (run
 #     dense/bench.sh, or in.dense alone, first; BCM_DENSE_SAMPLE names another).
 # Prints per sample and per build: cells, contact points, sweeps per step, time per step,
-# ns per contact point per sweep, detection us per cell, and the memory fix bcm/nscd reports.
+# ns per contact point per sweep (all points, bond points included) and per swept point (not
+# the bond points a grain's block solves), detection us per cell, and the memory fix
+# bcm/nscd reports.
 # Then the dense case on 1, 2 and 4 ranks (BCM_BENCH_RANKS) with the first build: time per
 # step, speed-up over 1 rank, sweeps per step, and where the lid and the mean cell height end.
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
@@ -30,12 +32,14 @@ row() {    # label cells log
         if ($i == "us") det = $(i-1);
         if ($i == "ns") ns = $(i-1);
         if ($i == "bytes") mem = $(i-1);
+        if ($i == "swept" && $(i-2) == "per") swept = $(i-3);
       }
     }
 
-    END {printf "%-10s %8d %10s %8s %10s %12s %14s %12s\n", label, cells, points, sweeps, tps, ns, det, mem}' "$3"
+    END {printf "%-10s %8d %10s %8s %10s %12s %12s %14s %12s\n", label, cells, points, sweeps, tps, ns, swept, det, mem}' "$3"
 }
-printf "%-10s %8s %10s %8s %10s %12s %14s %12s\n" build cells points sweeps "s/step" "ns/pt/sweep" "us/cell detect" "bytes/cell"
+printf "%-10s %8s %10s %8s %10s %12s %12s %14s %12s\n" build cells points sweeps "s/step" "ns/pt/sweep" "ns/swept pt" \
+  "us/cell detect" "bytes/cell"
 cases=("125 10" "1000 3")
 [ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 10")
 for case in "${cases[@]}"; do
