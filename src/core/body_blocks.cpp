@@ -182,6 +182,7 @@ void prepare_points(std::vector<SolverContact> &points, const std::vector<Solver
     c.Winv = c.W.inverse();
   }
 }
+
 double BodyBlocks::memory_bytes() const
 {
   double bytes = double((block.capacity() + slot.capacity()) * sizeof(int) + blocks.capacity() * sizeof(Block));
