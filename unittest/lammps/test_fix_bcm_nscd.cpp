@@ -348,11 +348,15 @@ TEST_F(FixNSCDTest, PackingIsTheSameOnOneRankAndOnAll)
     run_lines(solo, input);
     zsolo = solo->input->variable->compute_equal("v_zbar");
     delete solo;
-    // packing fraction = V_s / (A 2 zbar): equal within 1% when the mean heights are
+    // packing fraction = V_s / (A 2 zbar), as the mean heights
     std::fprintf(stderr, "[ pile ] mean height on %d ranks %.6f, on 1 rank %.6f\n", nprocs, zbar, zsolo);
   }
   MPI_Bcast(&zsolo, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  EXPECT_NEAR(zbar / zsolo, 1.0, 0.01);
+  // the pouring is chaotic (trajectories that differ by rounding part by step 150): each rank
+  // count pours another pile of the same statistics. Over builds and rank counts the mean height
+  // has ranged over 0.987-1.026 (at most 3.9% apart); a lost coupling between ranks (ghost
+  // contacts or impulses missed) would let the pile sink into itself far more
+  EXPECT_NEAR(zbar / zsolo, 1.0, 0.05);
 }
 
 TEST_F(FixNSCDTest, RestartContinuesIdentically)
