@@ -32,22 +32,20 @@ row() {    # label cells log
         if ($i == "us") det = $(i-1);
         if ($i == "ns") ns = $(i-1);
         if ($i == "bytes") mem = $(i-1);
-        if ($i == "swept" && $(i-2) == "per") swept = $(i-3);
+        if ($i == "swept" && $(i-1) == "per") swept = $(i-2);
       }
     }
-
     END {printf "%-10s %8d %10s %8s %10s %12s %12s %14s %12s\n", label, cells, points, sweeps, tps, ns, swept, det, mem}' "$3"
 }
 printf "%-10s %8s %10s %8s %10s %12s %12s %14s %12s\n" build cells points sweeps "s/step" "ns/pt/sweep" "ns/swept pt" \
   "us/cell detect" "bytes/cell"
+builds=("$@")
 cases=("125 10" "1000 3")
 [ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 10")
 for case in "${cases[@]}"; do
-  set -- $case "${@}"
-  name=$1 steps=$2
-  shift 2
+  read -r name steps <<< "$case"
   b=0
-  for lmp in "$@"; do
+  for lmp in "${builds[@]}"; do
     b=$((b + 1))
     log=log.bench.$name.$b
     if [ "${name#dense}" != "$name" ]; then
@@ -66,19 +64,20 @@ done
 echo
 echo "dense, 11,250 cells, 20 loading steps, build 1 on N ranks"
 printf "%6s %10s %9s %8s %14s %14s\n" ranks "s/step" speed-up sweeps "lid z (m)" "mean z (m)"
-lmp=$1
+lmp=${builds[0]}
 t1=""
 for np in ${BCM_BENCH_RANKS:-1 2 4}; do
   log=log.bench.ranks.$np
   rm -rf "out.dense3.np$np"
   mpirun -np "$np" $lmp -in dense/in.load -var sample "$sample" -var tiles 3 -var tiler dense/tile.py -var steps 20 \
     -var out "out.dense3.np$np" -log "$log" -screen none
-  awk -v np="$np" -v t1="$t1" '
+  line=$(awk -v np="$np" -v t1="$t1" '
     /^ *Step/ {for (i = 1; i <= NF; i++) {if ($i == "f_nscd[24]") cz = i; if ($i == "v_zbar") cm = i}; next}
     cz && $1 ~ /^[0-9]+$/ {lid = $cz; zbar = $cm}
     /^Fix bcm\/nscd/ {for (i = 1; i <= NF; i++) {
         if ($i == "sweeps" && $(i+1) == "per") sweeps = $(i-1);
         if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") tps = $(i+1)}}
-    END {printf "%6d %10s %9.2f %8s %14s %14s\n", np, tps, (t1 == "" ? 1 : t1 / tps), sweeps, lid, zbar}' "$log"
-  [ -n "$t1" ] || t1=$(awk '/^Fix bcm\/nscd/ {for (i = 1; i <= NF; i++) if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") print $(i+1)}' "$log")
+    END {printf "%6d %10s %9.2f %8s %14s %14s\n", np, tps, (t1 == "" ? 1 : t1 / tps), sweeps, lid, zbar}' "$log")
+  echo "$line"
+  [ -n "$t1" ] || t1=$(echo "$line" | awk '{print $2}')    # the first rank count's time per step
 done

@@ -14,9 +14,9 @@ for ct in 1e5 1e6 1e7; do
   dir="$here/sweep_ct$ct"
   mkdir -p "$dir" && cd "$dir"
   mpirun -np "$np" "$lmp" -in "$here/in.diametral" -var ct $ct -log log.diametral -screen none
-  peak=$(python3 "$here/peak.py" force.txt)
+  peak=$($py "$here/peak.py" force.txt)
   force=$(echo "$peak" | awk '{print $4}')
-  echo "C_t = $ct Pa: F_peak / (C_t d^2) = $(python3 -c "print(f'{$force / ($ct * 1e-6):.4f}')"); $peak"
+  echo "C_t = $ct Pa: F_peak / (C_t d^2) = $($py -c "print(f'{$force / ($ct * 1e-6):.4f}')"); $peak"
 done
 out="$here/shapes.txt"
 echo "# ncl lambda seed F_peak/(C_t d^2) lost_tension_to_peak lost_shear_to_peak bonds steps_unconverged largest_F/(C S)_to_peak" > "$out"

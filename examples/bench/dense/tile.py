@@ -94,7 +94,7 @@ def main():
         while len(dbl) < ndouble:
             dbl += body[p].split()
             p += 1
-        nv, nf = int(ints[0]), int(ints[1])
+        nf = int(ints[1])
         if nint != 2 + 2 * nf + sum(int(x) for x in ints[2:2 + nf]):
             sys.exit(f"body {tag}: no face neighbour IDs (written by this package's write_data?)")
         parsed.append((tag, ints, dbl))
@@ -103,10 +103,10 @@ def main():
         for tag, ints, dbl in parsed:
             nf = int(ints[1])
             nbr = [str(int(t) + k * natoms) if int(t) > 0 else "0" for t in ints[len(ints) - nf:]]
-            out.append(f"{tag + k * natoms} {len(ints)} {len(dbl)}")
-            ints = ints[:len(ints) - nf] + nbr
+            copy = ints[:len(ints) - nf] + nbr
+            out.append(f"{tag + k * natoms} {len(copy)} {len(dbl)}")
             # short lines: read_data truncates a line at 256 characters
-            out += [" ".join(ints[q:q + 20]) for q in range(0, len(ints), 20)]
+            out += [" ".join(copy[q:q + 20]) for q in range(0, len(copy), 20)]
             out += [" ".join(dbl[q:q + 6]) for q in range(0, len(dbl), 6)]
     out.append("")
     open(dst, "w").write("\n".join(out))
