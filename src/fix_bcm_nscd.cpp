@@ -54,7 +54,7 @@ Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
 FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), walls(new BCMWalls(lmp, "bcm/nscd")), history(nullptr), cells(nullptr), bond(nullptr),
     list(nullptr), cutoff(0.0), last_sweeps(0), last_contacts(0), last_points(0), last_residual(0.0),
-    last_min_gap(0.0), nonconverged(0), nsteps(0), total_sweeps(0), total_point_sweeps(0), total_swept_sweeps(0),
+    last_min_gap(0.0), nonconverged(0), stalled(0), nsteps(0), total_sweeps(0), total_point_sweeps(0), total_swept_sweeps(0),
     last_swept(0), total_cells(0), time_detect(0.0), time_solve(0.0), warnings(0)
 {
   Settings &s = settings;
@@ -84,6 +84,10 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
       s.nlgs.relax = utils::numeric(FLERR, value(), false, lmp);
       if (!(s.nlgs.relax > 0.0 && s.nlgs.relax <= 1.0))
         error->all(FLERR, "Fix bcm/nscd relax must be in (0, 1], got {}", s.nlgs.relax);
+    } else if (key == "stall") {
+      s.nlgs.stall_sweeps = utils::inumeric(FLERR, value(), false, lmp);
+      if (s.nlgs.stall_sweeps < 0)
+        error->all(FLERR, "Fix bcm/nscd stall must be 0 (off) or a number of sweeps, got {}", s.nlgs.stall_sweeps);
     } else if (key == "groups") {
       s.nlgs.group_inner = utils::inumeric(FLERR, value(), false, lmp);
       if (s.nlgs.group_inner < 0)
@@ -243,6 +247,7 @@ void FixBCMNSCD::post_force(int)
       error->warning(FLERR, "Fix bcm/nscd: NLGS not converged at step {} after {} sweeps (residual {:.3g}, tol {})",
                      update->ntimestep, res.sweeps, res.residual, settings.nlgs.tol);
   }
+  if (res.relaxed_at > 0) stalled++;
   last_sweeps = res.sweeps;
   last_residual = res.residual;
 
@@ -450,10 +455,11 @@ void FixBCMNSCD::post_run()
   const double per_swept = total_swept_sweeps > 0 ? 1e9 * time_solve / double(total_swept_sweeps) : 0.0;
   const double per_cell = total_cells > 0 ? 1e6 * time_detect / double(total_cells) : 0.0;
   utils::logmesg(lmp,
-                 "Fix bcm/nscd {}: {} steps, {:.1f} sweeps per step, {} not converged; time per step {:.4g} s "
+                 "Fix bcm/nscd {}: {} steps, {:.1f} sweeps per step, {} not converged, {} relaxed after a stall; "
+                 "time per step {:.4g} s "
                  "(detection {:.3g} us per cell, solve {:.3g} ns per contact point per sweep, {:.3g} per swept "
                  "point); memory {:.0f} bytes per cell\n",
-                 id, nsteps, double(total_sweeps) / nsteps, nonconverged, (time_detect + time_solve) / nsteps,
+                 id, nsteps, double(total_sweeps) / nsteps, nonconverged, stalled, (time_detect + time_solve) / nsteps,
                  per_cell, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
 }
 

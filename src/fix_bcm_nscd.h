@@ -112,7 +112,7 @@ class FixBCMNSCD : public Fix {
   int last_sweeps, last_contacts, last_points;
   double last_residual, last_min_gap;
   // swept: the points the sweeps solve (not the bond points inside a block, solved with it)
-  bigint nonconverged, nsteps, total_sweeps, total_point_sweeps, total_swept_sweeps, last_swept, total_cells;
+  bigint nonconverged, stalled, nsteps, total_sweeps, total_point_sweeps, total_swept_sweeps, last_swept, total_cells;
   double time_detect, time_solve;
   int warnings;
 

@@ -5,6 +5,7 @@
 #include "core/contact_groups.h"
 #include "core/random.h"
 
+#include <limits>
 #include <utility>
 
 namespace bcm {
@@ -37,6 +38,9 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
   std::vector<int> group_order;
   if (opt.group_inner > 0) groups.build(contacts, swept, bodies, blocks);
 
+  // the relaxation in use: halved for the rest of the step once the residual has stalled
+  double relax = opt.relax, best = std::numeric_limits<double>::infinity();
+  int best_at = 0;
   while (!res.converged && res.sweeps < opt.max_sweeps) {
     const std::vector<int> *ord = &swept;
     if (opt.order == SweepOrder::alternate && (res.sweeps % 2)) ord = &backward;
@@ -48,9 +52,9 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     QuadSums q;
     if (opt.group_inner > 0) {
       groups.order(*ord, group_order);
-      q = groups.sweep(contacts, group_order, bodies, opt.relax, blocks, opt.group_inner, opt.group_tol);
+      q = groups.sweep(contacts, group_order, bodies, relax, blocks, opt.group_inner, opt.group_tol);
     } else {
-      q = sweep(contacts, *ord, bodies, opt.relax, blocks);
+      q = sweep(contacts, *ord, bodies, relax, blocks);
     }
     exchange.end_sweep(bodies);
     res.sweeps++;
@@ -62,6 +66,11 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       const QuadNorm norm = quad_norm(qa, opt.tol, opt.wr_floor, opt.wrr_floor);
       res.residual = norm.residual(opt.tol);
       res.converged = norm.converged;
+      // a residual that has not halved in stall_sweeps is a cycle of the sweeps, not a slow
+      // convergence (doc/Howto_bcm.rst, "Solver and convergence")
+      if (res.residual < 0.5 * best) best = res.residual, best_at = res.sweeps;
+      if (opt.stall_sweeps > 0 && relax == opt.relax && res.sweeps - best_at >= opt.stall_sweeps)
+        relax = 0.5 * opt.relax, res.relaxed_at = res.sweeps;
     }
   }
   if (blocks) blocks->update_elastic(contacts, bodies);

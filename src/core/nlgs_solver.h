@@ -19,6 +19,9 @@ struct NlgsOptions {
   int max_sweeps = 1000;      // sweeps at the most
   int check_every = 10;       // sweeps between convergence checks
   double relax = 1.0;         // omega in (0, 1]
+  // the rest of a step is swept with relax / 2 once its residual has not halved in this many
+  // sweeps (0: never)
+  int stall_sweeps = 300;
   SweepOrder order = SweepOrder::alternate;
   std::uint64_t seed = 12345;        // random order: the stream (seed, stream_index)
   std::uint64_t stream_index = 0;    // e.g. the time step
@@ -35,6 +38,7 @@ struct NlgsResult {
   int sweeps = 0;
   double residual = 0.0;    // tol times the largest Quad ratio at the last check
   bool converged = false;
+  int relaxed_at = 0;       // the sweep after which relax was halved (0: it was not)
 };
 
 // What couples ranks: called around every sweep, and to sum the convergence measures.

@@ -1,6 +1,6 @@
 // The Gauss-Seidel solver of one time step, serially: a cube resting on the ground carries its
-// weight, a glued pair holds below its caps and opens at them, the sweep budget and the order
-// options behave as documented.
+// weight, a glued pair holds below its caps and opens at them, the sweep budget, the relaxation
+// of a stalled step and the order options behave as documented.
 #include "core/delassus.h"
 #include "core/nlgs_solver.h"
 
@@ -134,6 +134,45 @@ TEST(NlgsSolver, StopsAtTheSweepBudgetAndCallsTheExchangeAroundEverySweep)
   EXPECT_EQ(ex.sums, 4);    // at sweeps 10, 20, 30 and the last
   apply_warm_start(contacts, bodies, ex);
   EXPECT_EQ(ex.begins, 38);
+}
+
+TEST(NlgsSolver, AStalledStepIsRelaxedAndStillSolvesItsProblem)
+{
+  // a tolerance rounding cannot meet: the residual stops halving once the impulses are exact
+  const double g = 9.81, h = 1e-3;
+  for (const int stall : {0, 300}) {
+    std::vector<SolverBody> bodies = {SolverBody(), cube()};
+    bodies[1].v = Vec3(0.0, 0.0, -g * h);
+    auto contacts = cube_on_ground(bodies);
+    NlgsOptions opt;
+    opt.tol = 1e-300;
+    opt.max_sweeps = 1000;
+    opt.check_every = 10;
+    opt.stall_sweeps = stall;
+    RankExchange serial;
+    const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 4);
+    EXPECT_FALSE(res.converged);
+    if (stall == 0) EXPECT_EQ(res.relaxed_at, 0);
+    else {
+      EXPECT_GE(res.relaxed_at, stall);
+      EXPECT_LT(res.relaxed_at, opt.max_sweeps);
+    }
+    // the relaxed sweeps solve the same problem: the ground carries the weight, the cube stops
+    EXPECT_NEAR(total_impulse(contacts).z(), g * h, 1e-12 * g * h);
+    EXPECT_LT(bodies[1].v.norm(), 1e-12 * g * h);
+  }
+  // a step that converges is never relaxed
+  std::vector<SolverBody> bodies = {SolverBody(), cube()};
+  bodies[1].v = Vec3(0.0, 0.0, -g * h);
+  auto contacts = cube_on_ground(bodies);
+  NlgsOptions opt;
+  opt.tol = 1e-8;
+  opt.stall_sweeps = 10;
+  opt.check_every = 10;
+  RankExchange serial;
+  const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 4);
+  EXPECT_TRUE(res.converged);
+  EXPECT_EQ(res.relaxed_at, 0);
 }
 
 TEST(NlgsSolver, NothingToSolveIsConverged)

@@ -2,7 +2,7 @@
 """Numbers of one run of in.dense: python3 summarize.py out-folder [out-folder ...]
 
 Per folder (one run, e.g. one rank count): steps and the share converged, sweeps per step
-(median and 99th percentile) in the deposition and in the loading, bonds lost in each stage and
+(median and 99th percentile) in the deposition, the lid's approach and the loading, bonds lost in each stage and
 their load ratios F / (C S), the worst energy-balance residual against the work done, the
 largest fall of the cumulative dissipation, the deepest interpenetration over the grain size,
 the settled height, the lid's final position and force, and the time per step."""
@@ -28,7 +28,7 @@ def summarize(folder):
     # columns: stage step sweeps unconverged energy_residual dissipated kinetic min_gap
     #          lost_tension lost_shear lid_z lid_force zmin zmax
     out = {}
-    for stage, name in ((1, 'deposition'), (2, 'loading')):
+    for stage, name in ((1, 'deposition'), (2, 'approach'), (3, 'loading')):
         r = [x for x in rows if x[0] == stage]
         # the first line of a stage is its setup (step already counted, no sweeps)
         r = r[1:]
@@ -47,7 +47,7 @@ def summarize(folder):
         with open(f'{folder}/summary') as f:
             for line in f:
                 m = re.match(r'(settled height|initial bonds|box side|kinetic energy at the end of the deposition|mean height|'
-                             r'loaded mean height) (\S+)',
+                             r'loaded mean height|lid landed at) (\S+)',
                              line)
                 if m:
                     summary[m.group(1)] = float(m.group(2))
@@ -82,6 +82,8 @@ def main():
         print(f'  settled height (highest vertex) {summary.get("settled height", float("nan")):.7f} m, kinetic '
               f'energy then {summary.get("kinetic energy at the end of the deposition", float("nan")):.3g} J, '
               f'initial bonds {summary.get("initial bonds", float("nan")):.0f}')
+        if 'lid landed at' in summary:
+            print(f'  the lid landed at {summary["lid landed at"]:.7f} m')
         print(f'  mean height of the cells: settled {summary.get("mean height", float("nan")):.7f} m, loaded '
               f'{summary.get("loaded mean height", float("nan")):.7f} m')
         if breaks:
