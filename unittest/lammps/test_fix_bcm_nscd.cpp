@@ -402,6 +402,7 @@ TEST_F(FixNSCDTest, Errors)
   TEST_FAILURE(".*wall vmax must be a positive speed.*", command("fix b all bcm/nscd wall zhi stress 5.0 1.0 vmax 0"););
   TEST_FAILURE(".*wall vmax applies to stress walls only.*", command("fix b all bcm/nscd wall zhi fixed 5.0 vmax 1"););
   TEST_FAILURE(".*tol must be positive.*", command("fix b all bcm/nscd tol 0"););
+  TEST_FAILURE(".*stall must be 0 \\(off\\) or a number of sweeps, got -1.*", command("fix b all bcm/nscd stall -1"););
   TEST_FAILURE(".*both integrate the same atoms.*", {
     command("fix n2 all nve/body");
     command("run 0 post no");

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Dense packing of breakable glued grains (in.dense): the whole protocol (deposition, then a
-# lid raised to 0.05 C_t) on 1, 2 and 4 MPI ranks; then, on one rank, the contact points swept
-# one by one against solved in groups on the same first steps of the loading (in.load, from
-# the 1-rank deposited sample), and the rigid-bond solver (law tresca, the bonds swept point by
-# point) against the elastic blocks on the same slice of the deposition. Prints summarize.py's
-# numbers and fix bcm/nscd's timings per run.
+# Dense packing of breakable glued grains (in.dense): the whole protocol (deposition, the lid
+# brought down, then raised to 0.05 C_t) on 1, 2 and 4 MPI ranks; the first rank count's
+# deposited sample loaded again on the other rank counts (the same sample: its loaded height and
+# bonds across ranks), and on one rank without the relaxation of stalled steps (stall 0),
+# side by side; then, on one rank, the contact points swept one by one against solved in
+# groups on the same first steps of the loading (in.load, from the deposited sample), and the
+# rigid-bond solver (law tresca, the bonds swept point by point) against the elastic blocks on
+# the same slice of the deposition. Prints summarize.py's numbers and fix bcm/nscd's timings
+# per run.
 #   examples/bench/dense/bench.sh [lmp] [ranks...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -20,10 +23,21 @@ for np in $ranks; do
   timing "np$np/log.lammps"
 done
 first=$(echo $ranks | awk '{print $1}')
+sample="np$first/deposited.restart"
+run_loaded() {    # name ranks [solver]
+  rm -rf "$1" && mkdir -p "$1"
+  mpirun -np "$2" "$lmp" -in in.dense -var sample "$sample" -var out "$1" ${3:+-var solver "$3"} \
+    -log "$1/log.lammps" -screen none
+  python3 summarize.py "$1"
+  timing "$1/log.lammps"
+}
+# on the first rank count this is np$first again, step for step
+for np in $ranks; do [ "$np" = "$first" ] || run_loaded "same_np$np" "$np"; done
+run_loaded same_stall0 1 "order forward groups 20 sweeps 4000 stall 0"
 for solver in "order random" "order forward groups 20"; do
   name=load_$(echo "$solver" | tr ' ' '_')
   rm -rf "$name" && mkdir -p "$name"
-  "$lmp" -in in.load -var sample "np$first/deposited.restart" -var out "$name" -var solver "$solver" \
+  "$lmp" -in in.load -var sample "$sample" -var out "$name" -var solver "$solver" \
     -log "$name/log.lammps" -screen none
   echo "== the first 200 steps of the loading, $solver, 1 rank"
   timing "$name/log.lammps" | head -1
