@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 using namespace bcm;
 
 namespace {
@@ -138,41 +140,36 @@ TEST(NlgsSolver, StopsAtTheSweepBudgetAndCallsTheExchangeAroundEverySweep)
 
 TEST(NlgsSolver, AStalledStepIsRelaxedAndStillSolvesItsProblem)
 {
-  // a tolerance rounding cannot meet: the residual stops halving once the impulses are exact
   const double g = 9.81, h = 1e-3;
-  for (const int stall : {0, 300}) {
+  // the cube falling onto the ground for one step, solved to tol with the given stall
+  auto solve = [&](double tol, int stall) {
     std::vector<SolverBody> bodies = {SolverBody(), cube()};
     bodies[1].v = Vec3(0.0, 0.0, -g * h);
     auto contacts = cube_on_ground(bodies);
     NlgsOptions opt;
-    opt.tol = 1e-300;
+    opt.tol = tol;
     opt.max_sweeps = 1000;
     opt.check_every = 10;
     opt.stall_sweeps = stall;
     RankExchange serial;
     const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 4);
-    EXPECT_FALSE(res.converged);
-    if (stall == 0) EXPECT_EQ(res.relaxed_at, 0);
-    else {
-      EXPECT_GE(res.relaxed_at, stall);
-      EXPECT_LT(res.relaxed_at, opt.max_sweeps);
-    }
-    // the relaxed sweeps solve the same problem: the ground carries the weight, the cube stops
-    EXPECT_NEAR(total_impulse(contacts).z(), g * h, 1e-12 * g * h);
-    EXPECT_LT(bodies[1].v.norm(), 1e-12 * g * h);
-  }
-  // a step that converges is never relaxed
-  std::vector<SolverBody> bodies = {SolverBody(), cube()};
-  bodies[1].v = Vec3(0.0, 0.0, -g * h);
-  auto contacts = cube_on_ground(bodies);
-  NlgsOptions opt;
-  opt.tol = 1e-8;
-  opt.stall_sweeps = 10;
-  opt.check_every = 10;
-  RankExchange serial;
-  const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 4);
-  EXPECT_TRUE(res.converged);
-  EXPECT_EQ(res.relaxed_at, 0);
+    // relaxed or not, the sweeps solve the same problem: the ground carries the weight, the cube stops
+    const double err = std::max(tol, 1e-12) * g * h;
+    EXPECT_NEAR(total_impulse(contacts).z(), g * h, err);
+    EXPECT_LT(bodies[1].v.norm(), err);
+    return res;
+  };
+  // a tolerance rounding cannot meet: the residual stops halving once the impulses are exact
+  const NlgsResult off = solve(1e-300, 0), on = solve(1e-300, 300);
+  EXPECT_FALSE(off.converged);
+  EXPECT_EQ(off.relaxed_at, 0);
+  EXPECT_FALSE(on.converged);
+  EXPECT_GE(on.relaxed_at, 300);
+  EXPECT_LT(on.relaxed_at, 1000);
+  // a step that converges is never relaxed, however short the stall
+  const NlgsResult converged = solve(1e-8, 10);
+  EXPECT_TRUE(converged.converged);
+  EXPECT_EQ(converged.relaxed_at, 0);
 }
 
 TEST(NlgsSolver, NothingToSolveIsConverged)
