@@ -66,9 +66,9 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       const QuadNorm norm = quad_norm(qa, opt.tol, opt.wr_floor, opt.wrr_floor);
       res.residual = norm.residual(opt.tol);
       res.converged = norm.converged;
-      // a residual that has not halved in stall_sweeps is a cycle of the sweeps, not a slow
-      // convergence (doc/Howto_bcm.rst, "Solver and convergence")
-      if (res.residual < 0.5 * best) best = res.residual, best_at = res.sweeps;
+      // a residual that has not fallen by a tenth in stall_sweeps is a cycle of the sweeps, not
+      // a slow convergence (doc/Howto_bcm.rst, "Solver and convergence")
+      if (res.residual < 0.9 * best) best = res.residual, best_at = res.sweeps;
       if (opt.stall_sweeps > 0 && relax == opt.relax && res.sweeps - best_at >= opt.stall_sweeps)
         relax = 0.5 * opt.relax, res.relaxed_at = res.sweeps;
     }

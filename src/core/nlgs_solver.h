@@ -19,8 +19,8 @@ struct NlgsOptions {
   int max_sweeps = 1000;      // sweeps at the most
   int check_every = 10;       // sweeps between convergence checks
   double relax = 1.0;         // omega in (0, 1]
-  // the rest of a step is swept with relax / 2 once its residual has not halved in this many
-  // sweeps (0: never)
+  // the rest of a step is swept with relax / 2 once its residual has not fallen by a tenth in
+  // this many sweeps (0: never)
   int stall_sweeps = 300;
   SweepOrder order = SweepOrder::alternate;
   std::uint64_t seed = 12345;        // random order: the stream (seed, stream_index)
