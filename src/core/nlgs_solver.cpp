@@ -69,7 +69,7 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       // a residual that has not fallen by a tenth in stall_sweeps is a cycle of the sweeps, not
       // a slow convergence (doc/Howto_bcm.rst, "Solver and convergence")
       if (res.residual < 0.9 * best) best = res.residual, best_at = res.sweeps;
-      if (opt.stall_sweeps > 0 && relax == opt.relax && res.sweeps - best_at >= opt.stall_sweeps)
+      if (opt.stall_sweeps > 0 && res.relaxed_at == 0 && res.sweeps - best_at >= opt.stall_sweeps)
         relax = 0.5 * opt.relax, res.relaxed_at = res.sweeps;
     }
   }

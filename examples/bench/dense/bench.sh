@@ -16,24 +16,20 @@ shift || true
 ranks=${*:-1 2 4}
 cd "$here"
 timing() { grep -h "^Fix bcm/nscd" "$1" | sed 's/^/    /'; }
-for np in $ranks; do
-  rm -rf "np$np" && mkdir -p "np$np"
-  mpirun -np "$np" "$lmp" -in in.dense -var out "np$np" -log "np$np/log.lammps" -screen none
-  python3 summarize.py "np$np"
-  timing "np$np/log.lammps"
-done
+run_dense() {    # name ranks [in.dense -var options]
+  local name=$1 np=$2
+  shift 2
+  rm -rf "$name" && mkdir -p "$name"
+  mpirun -np "$np" "$lmp" -in in.dense -var out "$name" "$@" -log "$name/log.lammps" -screen none
+  python3 summarize.py "$name"
+  timing "$name/log.lammps"
+}
+for np in $ranks; do run_dense "np$np" "$np"; done
 first=$(echo $ranks | awk '{print $1}')
 sample="np$first/deposited.restart"
-run_loaded() {    # name ranks [solver]
-  rm -rf "$1" && mkdir -p "$1"
-  mpirun -np "$2" "$lmp" -in in.dense -var sample "$sample" -var out "$1" ${3:+-var solver "$3"} \
-    -log "$1/log.lammps" -screen none
-  python3 summarize.py "$1"
-  timing "$1/log.lammps"
-}
 # on the first rank count this is np$first again, step for step
-for np in $ranks; do [ "$np" = "$first" ] || run_loaded "same_np$np" "$np"; done
-run_loaded same_stall0 1 "order forward groups 20 sweeps 4000 stall 0"
+for np in $ranks; do [ "$np" = "$first" ] || run_dense "same_np$np" "$np" -var sample "$sample"; done
+run_dense same_stall0 1 -var sample "$sample" -var solver "order forward groups 20 sweeps 4000 stall 0"
 for solver in "order random" "order forward groups 20"; do
   name=load_$(echo "$solver" | tr ' ' '_')
   rm -rf "$name" && mkdir -p "$name"

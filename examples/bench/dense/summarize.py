@@ -2,8 +2,8 @@
 """Numbers of one run of in.dense: python3 summarize.py out-folder [out-folder ...]
 
 Per folder (one run, e.g. one rank count): steps and the share converged, sweeps per step
-(median and 99th percentile) in the deposition, the lid's approach and the loading, bonds lost in each stage and
-their load ratios F / (C S), the worst energy-balance residual against the work done, the
+(median and 99th percentile) in the deposition, the lid's approach and the loading, bonds lost
+in each stage and their load ratios F / (C S), the worst energy-balance residual against the work done, the
 largest fall of the cumulative dissipation, the deepest interpenetration over the grain size,
 the settled height, the lid's final position and force, and the time per step."""
 import math
