@@ -55,7 +55,7 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), walls(new BCMWalls(lmp, "bcm/nscd")), history(nullptr), cells(nullptr), bond(nullptr),
     list(nullptr), cutoff(0.0), last_sweeps(0), last_contacts(0), last_points(0), last_residual(0.0),
     last_min_gap(0.0), nonconverged(0), stalled(0), nsteps(0), total_sweeps(0), total_point_sweeps(0), total_swept_sweeps(0),
-    last_swept(0), total_cells(0), time_detect(0.0), time_solve(0.0), warnings(0)
+    last_swept(0), total_cells(0), time_detect(0.0), time_solve(0.0), time_sweeps(0.0), warnings(0)
 {
   Settings &s = settings;
   const int nt = atom->ntypes;
@@ -359,7 +359,10 @@ bcm::NlgsResult FixBCMNSCD::solve()
   bcm::NlgsOptions opt = settings.nlgs;
   opt.seed = std::uint64_t(settings.seed) * 1000003ULL + std::uint64_t(comm->me);
   opt.stream_index = update->ntimestep;
-  return bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all[0], &blocks);
+  const double t0 = platform::walltime();
+  const bcm::NlgsResult res = bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all[0], &blocks);
+  time_sweeps += platform::walltime() - t0;
+  return res;
 }
 
 // the new velocities; L = I_m w
@@ -451,16 +454,18 @@ void FixBCMNSCD::post_run()
   double mine[2] = {memory_usage() + history->memory_usage(), double(atom->nlocal)}, all[2];
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
-  const double per_point = total_point_sweeps > 0 ? 1e9 * time_solve / double(total_point_sweeps) : 0.0;
-  const double per_swept = total_swept_sweeps > 0 ? 1e9 * time_solve / double(total_swept_sweeps) : 0.0;
+  // the cost of a sweep: the time inside the Gauss-Seidel loop; the rest of the solve (blocks,
+  // Delassus blocks, warm start, bonds, history) is a cost per step
+  const double per_point = total_point_sweeps > 0 ? 1e9 * time_sweeps / double(total_point_sweeps) : 0.0;
+  const double per_swept = total_swept_sweeps > 0 ? 1e9 * time_sweeps / double(total_swept_sweeps) : 0.0;
   const double per_cell = total_cells > 0 ? 1e6 * time_detect / double(total_cells) : 0.0;
   utils::logmesg(lmp,
                  "Fix bcm/nscd {}: {} steps, {:.1f} sweeps per step, {} not converged, {} relaxed after a stall; "
                  "time per step {:.4g} s "
-                 "(detection {:.3g} us per cell, solve {:.3g} ns per contact point per sweep, {:.3g} per swept "
-                 "point); memory {:.0f} bytes per cell\n",
+                 "(detection {:.3g} us per cell, solve set-up {:.3g} s per step, sweeps {:.3g} ns per contact point per sweep, "
+                 "{:.3g} per swept point); memory {:.0f} bytes per cell\n",
                  id, nsteps, double(total_sweeps) / nsteps, nonconverged, stalled, (time_detect + time_solve) / nsteps,
-                 per_cell, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
+                 per_cell, (time_solve - time_sweeps) / nsteps, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -113,7 +113,7 @@ class FixBCMNSCD : public Fix {
   double last_residual, last_min_gap;
   // swept: the points the sweeps solve (not the bond points inside a block, solved with it)
   bigint nonconverged, stalled, nsteps, total_sweeps, total_point_sweeps, total_swept_sweeps, last_swept, total_cells;
-  double time_detect, time_solve;
+  double time_detect, time_solve, time_sweeps;    // time_sweeps: inside nlgs_solve, part of time_solve
   int warnings;
 
   void setup_bodies();

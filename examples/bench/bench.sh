@@ -5,10 +5,10 @@
 #     tiled 3 x 3 (11,250 cells) and 6 x 6 (45,000 cells), its first loading steps at tol 1e-4
 #     (dense/in.load): how time and memory grow with the sample; only if that sample exists (run
 #     dense/bench.sh, or in.dense alone, first; BCM_DENSE_SAMPLE names another).
-# Prints per sample and per build: cells, contact points, sweeps per step, time per step,
-# ns per contact point per sweep (all points, bond points included) and per swept point (not
-# the bond points a grain's block solves), detection us per cell, and the memory fix
-# bcm/nscd reports.
+# Prints per sample and per build: cells, contact points, sweeps per step, time per step, the
+# solver's set-up per step, ns of the sweeps per contact point per sweep (all points, bond points
+# included) and per swept point (not the bond points a grain's block solves), detection us per
+# cell, and the memory fix bcm/nscd reports.
 # Then the dense case on 1, 2 and 4 ranks (BCM_BENCH_RANKS) with the first build: time per
 # step, speed-up over 1 rank, sweeps per step, and where the lid and the mean cell height end.
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
@@ -30,15 +30,17 @@ row() {    # label cells log
         if ($i == "sweeps" && $(i+1) == "per") sweeps = $(i-1);
         if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") tps = $(i+1);
         if ($i == "us") det = $(i-1);
+        if ($i == "set-up") setup = $(i+1);
         if ($i == "ns") ns = $(i-1);
         if ($i == "bytes") mem = $(i-1);
         if ($i == "swept" && $(i-1) == "per") swept = $(i-2);
       }
     }
-    END {printf "%-10s %8d %10s %8s %10s %12s %12s %14s %12s\n", label, cells, points, sweeps, tps, ns, swept, det, mem}' "$3"
+    END {printf "%-10s %8d %10s %8s %10s %10s %12s %12s %14s %12s\n", label, cells, points, sweeps, tps, setup, ns, swept, det,
+      mem}' "$3"
 }
-printf "%-10s %8s %10s %8s %10s %12s %12s %14s %12s\n" build cells points sweeps "s/step" "ns/pt/sweep" "ns/swept pt" \
-  "us/cell detect" "bytes/cell"
+printf "%-10s %8s %10s %8s %10s %10s %12s %12s %14s %12s\n" build cells points sweeps "s/step" "setup s" "ns/pt/sweep" \
+  "ns/swept pt" "us/cell detect" "bytes/cell"
 builds=("$@")
 cases=("125 10" "1000 3")
 [ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 10")
