@@ -221,6 +221,7 @@ void FixBCMNSCD::init_list(int, NeighList *ptr)
 void FixBCMNSCD::setup(int)
 {
   body_frame.clear();    // the cells' shapes are read again at the start of every run
+  separating.clear();    // the neighbor list has just been built
   walls->setup(groupbit);
   if (bond) {
     cells->check_face_neighbors();
@@ -555,6 +556,7 @@ double FixBCMNSCD::memory_usage()
   bytes += double((shapes.capacity() - shapes.size()) * sizeof(bcm::ConvexBody));
   for (const auto &b : shapes) bytes += bcm::memory_bytes(b);
   for (const auto &kv : body_frame) bytes += bcm::memory_bytes(kv.second);
+  bytes += double(separating.capacity() * sizeof(bcm::SeparatingFeature));
   bytes += double(contacts.capacity() * sizeof(bcm::SolverContact));
   bytes += double(point_info.capacity() * sizeof(PointInfo) + bond_info.capacity() * sizeof(BondInfo));
   return bytes + blocks.memory_bytes();

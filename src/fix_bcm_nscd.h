@@ -81,6 +81,9 @@ class FixBCMNSCD : public Fix {
   std::vector<bcm::Vec3> xm;                         // predicted configuration
   std::vector<bcm::Quat> qm;
   std::vector<bcm::ConvexBody> shapes;               // at the predicted configuration, on demand
+  // per entry of the neighbor list, the face or edge pair that separated the pair at the last
+  // step; valid until the list is rebuilt
+  std::vector<bcm::SeparatingFeature> separating;
   std::vector<char> shaped;
   std::unordered_map<tagint, bcm::ConvexBody> body_frame;    // per cell ID, built on first use
   std::vector<bcm::SolverContact> contacts;

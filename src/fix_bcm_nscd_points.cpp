@@ -129,19 +129,33 @@ void FixBCMNSCD::detect()
   point_info.clear();
   int npairs = 0;
   bcm::ContactManifold m;
+  // the faces and edge pairs that separated pairs at the last step stand while the neighbor list
+  // does: its entries keep their places until it is rebuilt (Neighbor::ago is then 0; setup
+  // empties them at every run). doc/Howto_bcm.rst, "Contact detection"
+  bigint entries = 0;
+  for (int ii = 0; ii < list->inum; ii++) entries += list->numneigh[list->ilist[ii]];
+  const bool cached = neighbor->ago > 0 && bigint(separating.size()) == entries;
+  if (!cached) separating.assign(entries, bcm::SeparatingFeature());
+  bigint entry = 0;
   // cell-cell: each pair once, on the rank owning its lower-tag cell, which keeps its history
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
-    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
+    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) {
+      entry += list->numneigh[i];
+      continue;
+    }
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      bcm::SeparatingFeature &last = separating[entry++];
       const int j = jlist[jj] & NEIGHMASK;
       if (!(atom->mask[j] & groupbit) || atom->body[j] < 0 || tag[j] == tag[i]) continue;
       if (j >= nlocal && tag[j] < tag[i]) continue;
       const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
-      if (bonded(a, tag[b])) continue;    // an intact bond carries this face
       if ((xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + alert) continue;
-      if (!bcm::collide(shape(a), shape(b), alert, m)) continue;
+      if (bonded(a, tag[b])) continue;    // an intact bond carries this face
+      // exact: a feature that still separates the pair is one the full test would find
+      if (cached && bcm::still_separated(shape(a), shape(b), last, alert)) continue;
+      if (!bcm::collide(shape(a), shape(b), alert, m, &last)) continue;
       npairs++;
       add_contacts(a, b, m, a, tag[b], mu_of(type[a], type[b]));
     }

@@ -11,7 +11,8 @@ BondFace bond_face(const ConvexBody &a, int fa, const ConvexBody &b, int fb)
   const Vec3 n = a.normal[fa];
   f.points.normal = n;
   f.points.kind = ContactManifold::FACE_A;
-  std::vector<ContactPoint> pts;
+  thread_local std::vector<ContactPoint> pts;    // kept from call to call: no allocation per bond
+  pts.clear();
   for (int v : a.faces[fa]) {
     const Vec3 &x = a.vertices[v];
     const double g = b.normal[fb].dot(x) - b.offset[fb];    // distance to b's face plane

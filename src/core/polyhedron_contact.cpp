@@ -42,30 +42,51 @@ struct EdgeQuery {
   Vec3 axis = Vec3::Zero();
 };
 
-// edge pairs whose Gauss-map arcs cross, i.e. that form a face of the Minkowski difference
-// (Gregorius' test): the only edge axes that can be the axis of least penetration
+// edge i of a and edge j of b when their Gauss-map arcs cross, i.e. when they form a face of the
+// Minkowski difference (Gregorius' test): their axis (out of A) and the separation along it
+[[gnu::always_inline]] inline bool edge_pair(const ConvexBody &a, int i, const ConvexBody &b, int j, Vec3 &axis,
+                                            double &sep)
+{
+  const auto &ea = a.edges[i], &eb = b.edges[j];
+  const Vec3 &na1 = a.normal[ea.fa], &na2 = a.normal[ea.fb];
+  // arcs (na1, na2) and (nb1, nb2) = (-normal[fa], -normal[fb]) of b on the unit sphere; the
+  // negations cancel in nb1 x nb2 = eb.arc and flip the signs of cba and dba together
+  const double cba = -b.normal[eb.fa].dot(ea.arc), dba = -b.normal[eb.fb].dot(ea.arc);
+  const double adc = na1.dot(eb.arc), bdc = na2.dot(eb.arc);
+  if (!(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0)) return false;
+  axis = ea.dir.cross(eb.dir);
+  const double len = axis.norm();
+  if (len < 1e-12 * ea.dir.norm() * eb.dir.norm()) return false;    // parallel edges: a face axis covers them
+  axis /= len;
+  if (axis.dot(na1 + na2) < 0.0) axis = -axis;    // into the edge's normal cone: out of A
+  sep = axis.dot(b.vertices[eb.a] - a.vertices[ea.a]);
+  return true;
+}
+
+// the edge pairs of edge_pair: the only edge axes that can be the axis of least penetration.
+// The Gauss-map test runs on b's edge data gathered in contiguous arrays (the same numbers as
+// edge_pair's, so the same pairs pass); each pair that passes is then measured by edge_pair.
 EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
 {
   EdgeQuery q;
+  const int nb = int(b.edges.size());
+  thread_local std::vector<Vec3> nb1, nb2, arcb;
+  nb1.resize(nb), nb2.resize(nb), arcb.resize(nb);
+  for (int j = 0; j < nb; ++j) {
+    const auto &eb = b.edges[j];
+    nb1[j] = b.normal[eb.fa], nb2[j] = b.normal[eb.fb], arcb[j] = eb.arc;
+  }
+  Vec3 axis;
+  double s;
   for (int i = 0; i < int(a.edges.size()); ++i) {
     const auto &ea = a.edges[i];
-    const Vec3 &na1 = a.normal[ea.fa], &na2 = a.normal[ea.fb];
-    const Vec3 &axa = ea.arc;
-    const Vec3 &pa = a.vertices[ea.a];
-    for (int j = 0; j < int(b.edges.size()); ++j) {
-      const auto &eb = b.edges[j];
-      // arcs (na1, na2) and (nb1, nb2) = (-normal[fa], -normal[fb]) of b on the unit sphere; the
-      // negations cancel in nb1 x nb2 = eb.arc and flip the signs of cba and dba together
-      const Vec3 &axb = eb.arc;
-      const double cba = -b.normal[eb.fa].dot(axa), dba = -b.normal[eb.fb].dot(axa);
-      const double adc = na1.dot(axb), bdc = na2.dot(axb);
-      if (!(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0)) continue;
-      Vec3 axis = ea.dir.cross(eb.dir);
-      const double len = axis.norm();
-      if (len < 1e-12 * ea.dir.norm() * eb.dir.norm()) continue;    // parallel edges: a face axis covers them
-      axis /= len;
-      if (axis.dot(na1 + na2) < 0.0) axis = -axis;    // into the edge's normal cone: out of A
-      const double s = axis.dot(b.vertices[eb.a] - pa);
+    const Vec3 &na1 = a.normal[ea.fa], &na2 = a.normal[ea.fb], &axa = ea.arc;
+    for (int j = 0; j < nb; ++j) {
+      const double cba = -nb1[j].dot(axa), dba = -nb2[j].dot(axa);
+      const double adc = na1.dot(arcb[j]), bdc = na2.dot(arcb[j]);
+      // few pairs pass: one branch on the three signs together, rarely taken, is well predicted
+      if (!((cba * dba < 0.0) & (adc * bdc < 0.0) & (cba * bdc > 0.0))) continue;
+      if (!edge_pair(a, i, b, j, axis, s)) continue;
       if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
       if (s > alert) return q;
     }
@@ -138,16 +159,40 @@ int reduce_to_four(ContactPoint *p, int n, const Vec3 &normal)
   return 4;
 }
 
-bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m)
+bool still_separated(const ConvexBody &a, const ConvexBody &b, const SeparatingFeature &f, double alert)
+{
+  Vec3 axis;
+  double s;
+  switch (f.kind) {
+    case SeparatingFeature::FACE_A: return face_separation(a, f.i, b) > alert;
+    case SeparatingFeature::FACE_B: return face_separation(b, f.i, a) > alert;
+    case SeparatingFeature::EDGES: return edge_pair(a, f.i, b, f.j, axis, s) && s > alert;
+    default: return false;
+  }
+}
+
+bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m, SeparatingFeature *separating)
 {
   m.npoints = 0;
+  SeparatingFeature unused;
+  SeparatingFeature &feature = separating ? *separating : unused;
+  feature = SeparatingFeature();
   if ((b.center - a.center).norm() > a.radius + b.radius + alert) return false;
   const FaceQuery fa = best_face(a, b, alert);
-  if (fa.sep > alert) return false;
+  if (fa.sep > alert) {
+    feature = {SeparatingFeature::FACE_A, fa.face, -1};
+    return false;
+  }
   const FaceQuery fb = best_face(b, a, alert);
-  if (fb.sep > alert) return false;
+  if (fb.sep > alert) {
+    feature = {SeparatingFeature::FACE_B, fb.face, -1};
+    return false;
+  }
   const EdgeQuery ee = best_edges(a, b, alert);
-  if (ee.sep > alert) return false;
+  if (ee.sep > alert) {
+    feature = {SeparatingFeature::EDGES, ee.ea, ee.eb};
+    return false;
+  }
 
   const double size = a.radius + b.radius;
   const double sface = std::max(fa.sep, fb.sep);

@@ -22,8 +22,24 @@ struct ContactManifold {
   enum Kind { FACE_A, FACE_B, EDGE_EDGE, PLANE } kind = FACE_A;
 };
 
-// Points of A and B closer than `alert` (a distance); false when none.
-bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m);
+// What separated two cells by more than the alert distance: a face of A or of B, or an edge
+// pair whose Gauss-map arcs cross (i, j: indices into the bodies' faces or edges).
+struct SeparatingFeature {
+  enum Kind : int { NONE, FACE_A, FACE_B, EDGES } kind = NONE;
+  int i = -1, j = -1;
+};
+
+// Points of A and B closer than `alert` (a distance); false when none. On a false return,
+// `separating` (may be null) is the face or edge pair that separated them (NONE when it was the
+// bounding spheres, or when the clipped faces gave no point within alert).
+bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m,
+             SeparatingFeature *separating = nullptr);
+
+// Whether feature f still separates A and B by more than alert, by the test collide makes of
+// it: when true, collide would return false. The feature that separated two cells at one step
+// rejects the pair at the next one at the cost of one face or edge pair (doc/Howto_bcm.rst,
+// "Contact detection").
+bool still_separated(const ConvexBody &a, const ConvexBody &b, const SeparatingFeature &f, double alert);
 
 // Cell b against the plane {x : normal . x = offset} whose normal points toward the cell: every
 // vertex within the alert distance (the MAXPOINTS deepest): a flat wall has no face to clip,

@@ -168,6 +168,48 @@ TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxis)
   EXPECT_GT(deep, 100);
 }
 
+TEST(PolyhedronContact, ALastSeparatingFeatureRejectsOnlyWhatTheFullTestRejects)
+{
+  // random hulls brought together in small steps, turning, as cells between two steps: the face
+  // or edge pair that separated them at one step, when it still separates them, rejects the pair
+  // exactly when the full test would; and it does reject most steps before they touch
+  Rng rng(21);
+  const double alert = 0.02;
+  int separated = 0, rejected = 0, touched = 0;
+  for (int t = 0; t < 200; ++t) {
+    std::vector<Vec3> pa, pb;
+    for (int k = 0; k < 12; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
+    const Polyhedron ha = convex_hull(pa), hb = convex_hull(pb);
+    const ConvexBody a0 = convex_body(transformed(ha, Quat::Identity(), -mass_properties(ha).centroid), Vec3::Zero());
+    const ConvexBody b0 = convex_body(transformed(hb, Quat::Identity(), -mass_properties(hb).centroid), Vec3::Zero());
+    const Vec3 dir = unit_vector(rng), spin_a = 0.01 * unit_vector(rng), spin_b = 0.01 * unit_vector(rng);
+    Quat qa = random_rotation(rng), qb = random_rotation(rng);
+    SeparatingFeature last;
+    ConvexBody a, b;
+    for (int step = 0; step < 150; ++step) {
+      // b from 1.2 apart towards a by 0.005 per step
+      bcm::place(a0, qa.toRotationMatrix(), Vec3::Zero(), a);
+      bcm::place(b0, qb.toRotationMatrix(), (1.2 - 0.005 * step) * dir, b);
+      const bool cached = step > 0 && still_separated(a, b, last, alert);
+      ContactManifold m;
+      const bool contact = collide(a, b, alert, m, &last);
+      if (cached) EXPECT_FALSE(contact) << "trial " << t << " step " << step;
+      if (!contact && last.kind != SeparatingFeature::NONE) {
+        EXPECT_TRUE(still_separated(a, b, last, alert)) << "trial " << t << " step " << step;
+        separated++;
+        rejected += cached;
+      }
+      touched += contact;
+      qa = (Quat(Eigen::AngleAxisd(spin_a.norm(), spin_a.normalized())) * qa).normalized();
+      qb = (Quat(Eigen::AngleAxisd(spin_b.norm(), spin_b.normalized())) * qb).normalized();
+    }
+  }
+  EXPECT_GT(touched, 1000);
+  EXPECT_GT(rejected, 0.8 * separated);
+  std::printf("separated by a face or edge pair %d steps, of them rejected by the last one %d; in contact %d\n",
+              separated, rejected, touched);
+}
+
 TEST(ConvexBody, PlacedFromItsBodyFrameIsTheBodyBuiltWhereItIs)
 {
   // what the detection uses at every step (place) against building the placed shape anew
