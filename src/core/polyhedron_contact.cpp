@@ -42,30 +42,43 @@ struct EdgeQuery {
   Vec3 axis = Vec3::Zero();
 };
 
-// edge i of a and edge j of b when their Gauss-map arcs cross, i.e. when they form a face of the
-// Minkowski difference (Gregorius' test): their axis (out of A) and the separation along it
-[[gnu::always_inline]] inline bool edge_pair(const ConvexBody &a, int i, const ConvexBody &b, int j, Vec3 &axis,
-                                            double &sep)
+// Gregorius' test: the Gauss-map arcs of edge i of a, (na1, na2), and of edge j of b,
+// (nb1, nb2) = (-normal[fa], -normal[fb]), cross, i.e. the two edges form a face of the
+// Minkowski difference, from cba = nb1 . arc_a, dba = nb2 . arc_a, adc = na1 . arc_b and
+// bdc = na2 . arc_b (the negations of b's normals cancel in nb1 x nb2 = arc_b and flip the
+// signs of cba and dba together). One branch on the three signs together: few pairs pass, so
+// it is rarely taken and well predicted.
+inline bool arcs_cross(double cba, double dba, double adc, double bdc)
+{
+  return (cba * dba < 0.0) & (adc * bdc < 0.0) & (cba * bdc > 0.0);
+}
+
+// the axis of an edge pair whose arcs cross (out of A) and the separation along it; false for
+// parallel edges (a face axis covers them)
+inline bool edge_axis(const ConvexBody &a, int i, const ConvexBody &b, int j, Vec3 &axis, double &sep)
 {
   const auto &ea = a.edges[i], &eb = b.edges[j];
-  const Vec3 &na1 = a.normal[ea.fa], &na2 = a.normal[ea.fb];
-  // arcs (na1, na2) and (nb1, nb2) = (-normal[fa], -normal[fb]) of b on the unit sphere; the
-  // negations cancel in nb1 x nb2 = eb.arc and flip the signs of cba and dba together
-  const double cba = -b.normal[eb.fa].dot(ea.arc), dba = -b.normal[eb.fb].dot(ea.arc);
-  const double adc = na1.dot(eb.arc), bdc = na2.dot(eb.arc);
-  if (!(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0)) return false;
   axis = ea.dir.cross(eb.dir);
   const double len = axis.norm();
-  if (len < 1e-12 * ea.dir.norm() * eb.dir.norm()) return false;    // parallel edges: a face axis covers them
+  if (len < 1e-12 * ea.dir.norm() * eb.dir.norm()) return false;
   axis /= len;
-  if (axis.dot(na1 + na2) < 0.0) axis = -axis;    // into the edge's normal cone: out of A
+  if (axis.dot(a.normal[ea.fa] + a.normal[ea.fb]) < 0.0) axis = -axis;    // into the edge's normal cone: out of A
   sep = axis.dot(b.vertices[eb.a] - a.vertices[ea.a]);
   return true;
 }
 
-// the edge pairs of edge_pair: the only edge axes that can be the axis of least penetration.
-// The Gauss-map test runs on b's edge data gathered in contiguous arrays (the same numbers as
-// edge_pair's, so the same pairs pass); each pair that passes is then measured by edge_pair.
+// edge i of a and edge j of b when their arcs cross: their axis and the separation along it
+bool edge_pair(const ConvexBody &a, int i, const ConvexBody &b, int j, Vec3 &axis, double &sep)
+{
+  const auto &ea = a.edges[i], &eb = b.edges[j];
+  const double cba = -b.normal[eb.fa].dot(ea.arc), dba = -b.normal[eb.fb].dot(ea.arc);
+  const double adc = a.normal[ea.fa].dot(eb.arc), bdc = a.normal[ea.fb].dot(eb.arc);
+  return arcs_cross(cba, dba, adc, bdc) && edge_axis(a, i, b, j, axis, sep);
+}
+
+// the edge pairs whose arcs cross: the only edge axes that can be the axis of least
+// penetration. The arcs are tested on b's normals gathered in contiguous arrays (the same
+// numbers as edge_pair's, so the same pairs pass); only the pairs that pass are measured.
 EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
 {
   EdgeQuery q;
@@ -82,11 +95,8 @@ EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
     const auto &ea = a.edges[i];
     const Vec3 &na1 = a.normal[ea.fa], &na2 = a.normal[ea.fb], &axa = ea.arc;
     for (int j = 0; j < nb; ++j) {
-      const double cba = -nb1[j].dot(axa), dba = -nb2[j].dot(axa);
-      const double adc = na1.dot(arcb[j]), bdc = na2.dot(arcb[j]);
-      // few pairs pass: one branch on the three signs together, rarely taken, is well predicted
-      if (!((cba * dba < 0.0) & (adc * bdc < 0.0) & (cba * bdc > 0.0))) continue;
-      if (!edge_pair(a, i, b, j, axis, s)) continue;
+      if (!arcs_cross(-nb1[j].dot(axa), -nb2[j].dot(axa), na1.dot(arcb[j]), na2.dot(arcb[j]))) continue;
+      if (!edge_axis(a, i, b, j, axis, s)) continue;
       if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
       if (s > alert) return q;
     }
