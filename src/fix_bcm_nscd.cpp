@@ -221,6 +221,7 @@ void FixBCMNSCD::init_list(int, NeighList *ptr)
 void FixBCMNSCD::setup(int)
 {
   body_frame.clear();    // the cells' shapes are read again at the start of every run
+  bond_corners.clear();
   separating.clear();    // the neighbor list has just been built
   walls->setup(groupbit);
   if (bond) {
@@ -556,6 +557,7 @@ double FixBCMNSCD::memory_usage()
   bytes += double((shapes.capacity() - shapes.size()) * sizeof(bcm::ConvexBody));
   for (const auto &b : shapes) bytes += bcm::memory_bytes(b);
   for (const auto &kv : body_frame) bytes += bcm::memory_bytes(kv.second);
+  bytes += double(bond_corners.size() * (sizeof(bcm::BondCorners) + 2 * sizeof(tagint) + 2 * sizeof(void *)));
   bytes += double(separating.capacity() * sizeof(bcm::SeparatingFeature));
   bytes += double(contacts.capacity() * sizeof(bcm::SolverContact));
   bytes += double(point_info.capacity() * sizeof(PointInfo) + bond_info.capacity() * sizeof(BondInfo));

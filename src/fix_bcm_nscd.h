@@ -25,8 +25,10 @@ FixStyle(bcm/nscd,FixBCMNSCD);
 #include "core/nlgs_solver.h"
 #include "core/polyhedron_contact.h"
 
+#include <functional>
 #include <memory>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -86,6 +88,14 @@ class FixBCMNSCD : public Fix {
   std::vector<bcm::SeparatingFeature> separating;
   std::vector<char> shaped;
   std::unordered_map<tagint, bcm::ConvexBody> body_frame;    // per cell ID, built on first use
+  struct TagPairHash {
+    std::size_t operator()(const std::pair<tagint, tagint> &p) const noexcept
+    {
+      return std::hash<tagint>()(p.first) * 0x9e3779b97f4a7c15ULL ^ std::hash<tagint>()(p.second);
+    }
+  };
+  // per bond (lower cell ID first): the corners that carry it, found on first use in a run
+  std::unordered_map<std::pair<tagint, tagint>, bcm::BondCorners, TagPairHash> bond_corners;
   std::vector<bcm::SolverContact> contacts;
   struct PointInfo {
     double gap;

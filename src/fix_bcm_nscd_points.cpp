@@ -208,9 +208,14 @@ void FixBCMNSCD::detect_bonds()
     if (atom->body[a] < 0 || atom->body[b] < 0) continue;
     // a rigid bond law is solved point by point, once, by the rank that stores the bond
     if (!hb.decided && !bond->elastic(hb.type)) continue;
-    int fa, fb;
-    cells->shared_face(a, b, fa, fb);
-    const bcm::BondFace face = bcm::bond_face(shape(a), fa, shape(b), fb);
+    // the corners of a bonded face are known from the cells' shapes: found once, never detected
+    auto corners = bond_corners.find({tag[a], tag[b]});
+    if (corners == bond_corners.end()) {
+      int fa, fb;
+      cells->shared_face(a, b, fa, fb);
+      corners = bond_corners.emplace(std::make_pair(tag[a], tag[b]), bcm::bond_corners(shape(a), fa, shape(b), fb)).first;
+    }
+    const bcm::BondFace face = bcm::bond_face(shape(a), shape(b), corners->second);
     bond_info.push_back({a, b, hb.type, hb.decided, face.area, face.points.normal, face.center});
     // a rigid law's history is kept by an owned cell of the bond
     const int own = a < atom->nlocal ? a : b;

@@ -5,33 +5,51 @@
 
 namespace bcm {
 
-BondFace bond_face(const ConvexBody &a, int fa, const ConvexBody &b, int fb)
+BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb)
 {
-  BondFace f;
-  const Vec3 n = a.normal[fa];
-  f.points.normal = n;
-  f.points.kind = ContactManifold::FACE_A;
+  BondCorners c;
+  c.fa = fa;
+  c.fb = fb;
+  const std::vector<int> &face = a.faces[fa];
+  // with every gap 0, reduce_to_four chooses by the face's shape alone
   thread_local std::vector<ContactPoint> pts;    // kept from call to call: no allocation per bond
   pts.clear();
-  for (int v : a.faces[fa]) {
-    const Vec3 &x = a.vertices[v];
-    const double g = b.normal[fb].dot(x) - b.offset[fb];    // distance to b's face plane
-    pts.push_back({x + 0.5 * g * n, g});
-  }
-  const int np = reduce_to_four(pts.data(), int(pts.size()), n);
-  f.points.npoints = np;
-  for (int k = 0; k < np; k++) {
-    const Vec3 xa = pts[k].x - 0.5 * pts[k].gap * n;
+  for (int v : face) pts.push_back({a.vertices[v], 0.0});
+  c.npoints = reduce_to_four(pts.data(), int(pts.size()), a.normal[fa]);
+  for (int k = 0; k < c.npoints; k++) {
+    // a kept point is one of the face's vertices, copied bit for bit
+    for (int v : face)
+      if (a.vertices[v] == pts[k].x) c.va[k] = v;
     // b's vertex nearest to it: the same vertex of the tessellation
-    Vec3 xb = b.vertices[b.faces[fb][0]];
-    for (int v : b.faces[fb])
-      if ((b.vertices[v] - xa).squaredNorm() < (xb - xa).squaredNorm()) xb = b.vertices[v];
+    const Vec3 &xa = a.vertices[c.va[k]];
+    int w = b.faces[fb][0];
+    for (int u : b.faces[fb])
+      if ((b.vertices[u] - xa).squaredNorm() < (b.vertices[w] - xa).squaredNorm()) w = u;
+    c.vb[k] = w;
+  }
+  return c;
+}
+
+BondFace bond_face(const ConvexBody &a, const ConvexBody &b, const BondCorners &c)
+{
+  BondFace f;
+  const Vec3 n = a.normal[c.fa];
+  f.points.normal = n;
+  f.points.kind = ContactManifold::FACE_A;
+  f.points.npoints = c.npoints;
+  for (int k = 0; k < c.npoints; k++) {
+    const Vec3 &xa = a.vertices[c.va[k]], &xb = b.vertices[c.vb[k]];
     f.opening[k] = xb - xa;
     f.points.points[k] = {0.5 * (xa + xb), n.dot(xb - xa)};
-    f.center += f.points.points[k].x / np;
+    f.center += f.points.points[k].x / c.npoints;
   }
-  f.area = a.area[fa];
+  f.area = a.area[c.fa];
   return f;
+}
+
+BondFace bond_face(const ConvexBody &a, int fa, const ConvexBody &b, int fb)
+{
+  return bond_face(a, b, bond_corners(a, fa, b, fb));
 }
 
 }    // namespace bcm

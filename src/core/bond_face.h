@@ -1,13 +1,20 @@
 /* BCM core: the points that carry a bond, at the corners of the face two cells share
    (doc/Howto_bcm.rst, "Bonds"): at most 4 of the face's vertices, each paired with the
    coincident vertex of the other cell's face; their separation is the bond's opening since the
-   faces were glued. */
+   faces were glued. Which corners carry it depends on the face's shape only, so it is found once
+   per bond (bond_corners) and the same springs stand at every step (bond_face). */
 #ifndef BCM_CORE_BOND_FACE_H
 #define BCM_CORE_BOND_FACE_H
 
 #include "core/polyhedron_contact.h"
 
 namespace bcm {
+
+struct BondCorners {
+  int fa = -1, fb = -1;    // the shared face on a, and on b
+  int npoints = 0;
+  int va[4] = {}, vb[4] = {};    // corner k: a vertex of face fa, the coincident vertex of b
+};
 
 struct BondFace {
   ContactManifold points;        // normal from a to b, each point midway between its pair of vertices
@@ -16,7 +23,14 @@ struct BondFace {
   double area = 0.0;             // area of the face (on a)
 };
 
-// face fa of a, glued to face fb of b
+// face fa of a, glued to face fb of b: at most 4 corners of fa spanning the largest area (the
+// gaps play no part), each with b's vertex nearest to it
+BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb);
+
+// the bond's points with a and b where they are now
+BondFace bond_face(const ConvexBody &a, const ConvexBody &b, const BondCorners &corners);
+
+// both at once
 BondFace bond_face(const ConvexBody &a, int fa, const ConvexBody &b, int fb);
 
 }    // namespace bcm

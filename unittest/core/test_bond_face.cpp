@@ -1,8 +1,14 @@
 // The points of a bonded face: the corners of the face two cubes share, with zero gap, the
 // face's area and centroid; a face opened by d has every gap d, and the opening of each pair of
-// corners is the shift of one cell from where the faces were glued.
+// corners is the shift of one cell from where the faces were glued; the corners that carry a
+// bond stay the same however it opens.
 #include "core/bond_face.h"
+#include "core/convex_hull.h"
 #include "core/primitives.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -55,5 +61,47 @@ TEST(BondFace, OpeningIsTheShiftOfTheCoincidentCorners)
     EXPECT_NEAR(f.points.points[k].gap, shift.x(), 1e-14);
     // the point midway between the two corners
     EXPECT_NEAR(f.points.points[k].x.x(), 1.0 + 0.5 * shift.x(), 1e-14);
+  }
+}
+
+TEST(BondFace, TheSameCornersCarryTheBondHoweverItOpens)
+{
+  // two hexagonal prisms glued on a hexagon in the plane x = 0: 4 of its 6 corners carry the
+  // bond; b turned about the y axis opens the face unevenly, and the same 4 still carry it, each
+  // apart from a's by the turn's displacement of that corner
+  std::vector<Vec3> pa, pb;
+  for (int k = 0; k < 6; k++) {
+    const double t = 2.0 * M_PI * k / 6.0 + 0.1;
+    for (const double x : {-1.0, 0.0}) pa.emplace_back(x, std::cos(t), std::sin(t));
+    for (const double x : {0.0, 1.0}) pb.emplace_back(x, std::cos(t), std::sin(t));
+  }
+  const ConvexBody a = convex_body(convex_hull(pa), Vec3(-0.5, 0.0, 0.0));
+  const ConvexBody b0 = convex_body(convex_hull(pb), Vec3(0.5, 0.0, 0.0));
+  const int fa = face_with_normal(a, Vec3::UnitX()), fb = face_with_normal(b0, -Vec3::UnitX());
+  ASSERT_GE(fa, 0);
+  ASSERT_GE(fb, 0);
+  ASSERT_EQ(a.faces[fa].size(), 6u);
+  const BondCorners c = bond_corners(a, fa, b0, fb);
+  ASSERT_EQ(c.npoints, 4);
+  for (int k = 0; k < 4; k++) EXPECT_EQ((a.vertices[c.va[k]] - b0.vertices[c.vb[k]]).norm(), 0.0);
+  const double area = bond_face(a, b0, c).area;
+  for (const double angle : {1e-4, -1e-4}) {
+    const Quat q(Eigen::AngleAxisd(angle, Vec3::UnitY()));
+    ConvexBody b;
+    place(b0, q.toRotationMatrix(), Vec3::Zero(), b);
+    const BondCorners again = bond_corners(a, fa, b, fb);
+    const BondFace f = bond_face(a, b, c);
+    EXPECT_EQ(f.area, area);
+    double smallest = 1e300, largest = -1e300;
+    for (int k = 0; k < 4; k++) {
+      EXPECT_EQ(again.va[k], c.va[k]);
+      EXPECT_EQ(again.vb[k], c.vb[k]);
+      const Vec3 &x = a.vertices[c.va[k]];
+      EXPECT_NEAR((f.opening[k] - (q * x - x)).norm(), 0.0, 1e-15);
+      EXPECT_NEAR(f.points.points[k].gap, (q * x - x).x(), 1e-15);
+      smallest = std::min(smallest, f.points.points[k].gap);
+      largest = std::max(largest, f.points.points[k].gap);
+    }
+    EXPECT_GT(largest - smallest, 1e-5);    // the face did open unevenly
   }
 }
