@@ -77,25 +77,29 @@ bool edge_pair(const ConvexBody &a, int i, const ConvexBody &b, int j, Vec3 &axi
 }
 
 // the edge pairs whose arcs cross: the only edge axes that can be the axis of least
-// penetration. The arcs are tested on b's normals gathered in contiguous arrays (the same
-// numbers as edge_pair's, so the same pairs pass); only the pairs that pass are measured.
+// penetration. The four products of the Gauss-map test involve a face normal of one cell and
+// an arc of the other, and a cell has fewer faces than edges: the products of a's normals with
+// b's arcs are taken once, those of b's normals with a's arc once per edge of a, and each pair
+// reads its four (the same numbers as edge_pair's, so the same pairs pass); only the pairs
+// that pass are measured.
 EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
 {
   EdgeQuery q;
-  const int nb = int(b.edges.size());
-  thread_local std::vector<Vec3> nb1, nb2, arcb;
-  nb1.resize(nb), nb2.resize(nb), arcb.resize(nb);
-  for (int j = 0; j < nb; ++j) {
-    const auto &eb = b.edges[j];
-    nb1[j] = b.normal[eb.fa], nb2[j] = b.normal[eb.fb], arcb[j] = eb.arc;
-  }
+  const int nb = int(b.edges.size()), nfa = int(a.normal.size()), nfb = int(b.normal.size());
+  thread_local std::vector<double> a_on_arcb, b_on_arca;    // [face of a][edge of b]; [face of b]
+  thread_local std::vector<int> b_fa, b_fb;
+  a_on_arcb.resize(std::size_t(nfa) * nb), b_on_arca.resize(nfb), b_fa.resize(nb), b_fb.resize(nb);
+  for (int j = 0; j < nb; ++j) b_fa[j] = b.edges[j].fa, b_fb[j] = b.edges[j].fb;
+  for (int g = 0; g < nfa; ++g)
+    for (int j = 0; j < nb; ++j) a_on_arcb[std::size_t(g) * nb + j] = a.normal[g].dot(b.edges[j].arc);
   Vec3 axis;
   double s;
   for (int i = 0; i < int(a.edges.size()); ++i) {
     const auto &ea = a.edges[i];
-    const Vec3 &na1 = a.normal[ea.fa], &na2 = a.normal[ea.fb], &axa = ea.arc;
+    for (int f = 0; f < nfb; ++f) b_on_arca[f] = b.normal[f].dot(ea.arc);
+    const double *adc = &a_on_arcb[std::size_t(ea.fa) * nb], *bdc = &a_on_arcb[std::size_t(ea.fb) * nb];
     for (int j = 0; j < nb; ++j) {
-      if (!arcs_cross(-nb1[j].dot(axa), -nb2[j].dot(axa), na1.dot(arcb[j]), na2.dot(arcb[j]))) continue;
+      if (!arcs_cross(-b_on_arca[b_fa[j]], -b_on_arca[b_fb[j]], adc[j], bdc[j])) continue;
       if (!edge_axis(a, i, b, j, axis, s)) continue;
       if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
       if (s > alert) return q;
