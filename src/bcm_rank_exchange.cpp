@@ -38,6 +38,7 @@ void BCMRankExchange::attach(std::vector<bcm::SolverBody> *b, const std::vector<
   dv.assign(nall, Vec3::Zero());
   dw.assign(nall, Vec3::Zero());
   in_block.assign(nall, 0);
+  alone = lmp->comm->nprocs == 1 && lmp->atom->nghost == 0;
 }
 
 void BCMRankExchange::set_blocks(const bcm::BodyBlocks &blocks)
@@ -74,7 +75,9 @@ void BCMRankExchange::split_masses(const std::vector<bcm::SolverContact> &contac
 
 void BCMRankExchange::begin_sweep(std::vector<bcm::SolverBody> &b)
 {
-  for (std::size_t i = 0; i < b.size(); i++) {
+  // alone, only the stress walls' impulses of the sweep are needed (BCMWalls::sum_impulses)
+  const std::size_t first = alone ? lmp->atom->nlocal : 0;
+  for (std::size_t i = first; i < b.size(); i++) {
     vstart[i] = b[i].v;
     wstart[i] = b[i].w;
     b[i].dp.setZero();
@@ -90,6 +93,10 @@ void BCMRankExchange::begin_sweep(std::vector<bcm::SolverBody> &b)
 void BCMRankExchange::end_sweep(std::vector<bcm::SolverBody> &b)
 {
   const int nlocal = lmp->atom->nlocal, nall = nlocal + lmp->atom->nghost;
+  if (alone) {    // every cell's velocity is already the sweep's Gauss-Seidel result
+    walls.sum_impulses(nall, b, *inv_mass);
+    return;
+  }
   for (int i = 0; i < nall; i++) {
     if (in_block[i]) dv[i] = b[i].v - vstart[i], dw[i] = b[i].w - wstart[i];
     else dv[i] = b[i].dp, dw[i] = b[i].dl;

@@ -64,6 +64,7 @@ class BCMRankExchange : public bcm::RankExchange {
   std::vector<bcm::Vec3> vstart, wstart;    // velocities at the start of the sweep
   std::vector<bcm::Vec3> dv, dw;    // per cell: the impulses (rigid) or velocity changes (block) of the sweep
   std::vector<char> in_block;
+  bool alone = false;    // one rank and no ghost copies: the sweeps' velocities are final
 };
 
 }    // namespace LAMMPS_NS
