@@ -47,9 +47,4 @@ BondFace bond_face(const ConvexBody &a, const ConvexBody &b, const BondCorners &
   return f;
 }
 
-BondFace bond_face(const ConvexBody &a, int fa, const ConvexBody &b, int fb)
-{
-  return bond_face(a, b, bond_corners(a, fa, b, fb));
-}
-
 }    // namespace bcm

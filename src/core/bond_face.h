@@ -30,9 +30,6 @@ BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int f
 // the bond's points with a and b where they are now
 BondFace bond_face(const ConvexBody &a, const ConvexBody &b, const BondCorners &corners);
 
-// both at once
-BondFace bond_face(const ConvexBody &a, int fa, const ConvexBody &b, int fb);
-
 }    // namespace bcm
 
 #endif

@@ -33,7 +33,7 @@ TEST(BondFace, CornersOfTheSharedFace)
     const int fa = face_with_normal(a, Vec3::UnitX()), fb = face_with_normal(b, -Vec3::UnitX());
     ASSERT_GE(fa, 0);
     ASSERT_GE(fb, 0);
-    const BondFace f = bond_face(a, fa, b, fb);
+    const BondFace f = bond_face(a, b, bond_corners(a, fa, b, fb));
     EXPECT_EQ(f.points.npoints, 4);
     EXPECT_NEAR(f.area, 1.0, 1e-14);
     EXPECT_NEAR((f.points.normal - Vec3::UnitX()).norm(), 0.0, 1e-15);
@@ -54,7 +54,7 @@ TEST(BondFace, OpeningIsTheShiftOfTheCoincidentCorners)
   const ConvexBody a = convex_body(transformed(box, Quat::Identity(), Vec3::Zero()), Vec3::Zero());
   const Vec3 cb = Vec3(2.0, 0.0, 0.0) + shift;
   const ConvexBody b = convex_body(transformed(box, Quat::Identity(), cb), cb);
-  const BondFace f = bond_face(a, face_with_normal(a, Vec3::UnitX()), b, face_with_normal(b, -Vec3::UnitX()));
+  const BondFace f = bond_face(a, b, bond_corners(a, face_with_normal(a, Vec3::UnitX()), b, face_with_normal(b, -Vec3::UnitX())));
   ASSERT_EQ(f.points.npoints, 4);
   for (int k = 0; k < 4; k++) {
     EXPECT_NEAR((f.opening[k] - shift).norm(), 0.0, 1e-14);
