@@ -122,6 +122,15 @@ void closest_points(const Vec3 &p1, const Vec3 &d1, const Vec3 &p2, const Vec3 &
   c2 = p2 + t * d2;
 }
 
+// the largest signed distance of x to b's face planes: < 0 inside b (minus the depth), else a
+// lower bound of the distance to b
+double depth_in(const ConvexBody &b, const Vec3 &x)
+{
+  double d = -BIG;
+  for (std::size_t f = 0; f < b.normal.size(); ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
+  return d;
+}
+
 // clip polygon `poly` by the half-space m . x <= c (Sutherland-Hodgman)
 void clip(std::vector<Vec3> &poly, const Vec3 &m, double c, std::vector<Vec3> &tmp)
 {
@@ -249,17 +258,27 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
     const double g = nr.dot(p) - ref.offset[rf];
     if (g <= alert) pts.push_back({p - 0.5 * g * nr, g});
   }
-  // the incident body's deepest vertex may lie beyond the reference face's rim (a vertex or
-  // edge about to hit the face's edge): it must not be missed, or the contact would start late.
-  // It enters with the face's separation, a lower bound of its true gap: conservative.
+  // the clipped face can miss the contact: a vertex at the rim of the reference face, about to
+  // hit the other cell or already in it. The point then goes to the vertex of either cell
+  // deepest in the other (least of its face distances), not to the incident vertex deepest
+  // along the normal: that one may lie beside the face, away from the contact, and a point
+  // there lets the true one sink. It enters with the face's separation, a lower bound of its
+  // true gap: conservative.
   const double sref = ref_a ? fa.sep : fb.sep;
   double gmin = BIG;
   for (const auto &p : pts) gmin = std::min(gmin, p.gap);
   if (gmin > sref + 1e-9 * size && sref <= alert) {
-    int deepest = 0;
-    for (int v = 1; v < int(inc.vertices.size()); ++v)
-      if (nr.dot(inc.vertices[v]) < nr.dot(inc.vertices[deepest])) deepest = v;
-    pts.push_back({inc.vertices[deepest] - 0.5 * sref * nr, sref});
+    Vec3 x = Vec3::Zero();
+    double least = BIG;
+    for (const Vec3 &v : inc.vertices) {
+      const double d = depth_in(ref, v);
+      if (d < least) least = d, x = v - 0.5 * sref * nr;
+    }
+    for (const Vec3 &v : ref.vertices) {
+      const double d = depth_in(inc, v);
+      if (d < least) least = d, x = v + 0.5 * sref * nr;
+    }
+    pts.push_back({x, sref});
   }
   if (pts.empty()) return false;
   m.normal = ref_a ? nr : Vec3(-nr);

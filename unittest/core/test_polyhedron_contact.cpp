@@ -84,6 +84,68 @@ TEST(PolyhedronContact, CrossedEdges)
   EXPECT_NEAR((m.points[0].x - Vec3(0, 0, r + 0.01)).norm(), 0.0, 1e-12);
 }
 
+namespace {
+// the largest signed distance of x to b's face planes: < 0 inside b, else at most its distance
+double depth_in(const ConvexBody &b, const Vec3 &x)
+{
+  double d = -1e300;
+  for (std::size_t f = 0; f < b.normal.size(); ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
+  return d;
+}
+}    // namespace
+
+TEST(PolyhedronContact, AVertexThroughTheRimGetsThePointNotTheLowestVertexBesideTheFace)
+{
+  // a ridge whose end vertex p dips 0.01 into a unit cube's top face near its rim (x = 0.5);
+  // the ridge runs out beside the cube to a vertex 0.0101 below the top plane, the cell's
+  // lowest along the normal but in no contact. The face axis wins (by the bias over the edge
+  // axis); its clipped face misses p's depth, so a lone point is added: at p, where the cells
+  // touch, not at the lowest vertex, where a point would hold nothing and let p sink
+  const ConvexBody cube = convex_body(make_box(1, 1, 1), Vec3::Zero());
+  const Vec3 p(0.45, 0, 0.49);
+  const std::vector<Vec3> ridge = {p, Vec3(1.5, 0, 0.4899), Vec3(0.55, 0.3, 0.79), Vec3(0.55, -0.3, 0.79),
+                                   Vec3(1.4, 0.3, 0.79), Vec3(1.4, -0.3, 0.79), Vec3(1.9, 0, 0.8)};
+  Vec3 c = Vec3::Zero();
+  for (const Vec3 &v : ridge) c += v / double(ridge.size());
+  const ConvexBody a = convex_body(convex_hull(ridge), c);
+  for (int swap = 0; swap < 2; ++swap) {
+    ContactManifold m;
+    ASSERT_TRUE(swap ? collide(cube, a, 0.001, m) : collide(a, cube, 0.001, m));
+    EXPECT_NEAR(std::fabs(m.normal.z()), 1.0, 1e-12);
+    double near_p = 1e9;
+    for (int k = 0; k < m.npoints; ++k) {
+      const ContactPoint &q = m.points[k];
+      EXPECT_LE(depth_in(cube, q.x), 0.5 * std::fabs(q.gap) + 1e-12) << "point " << k << " swap " << swap;
+      EXPECT_LE(depth_in(a, q.x), 0.5 * std::fabs(q.gap) + 1e-12) << "point " << k << " swap " << swap;
+      near_p = std::min(near_p, (q.x - p).norm());
+    }
+    EXPECT_LT(near_p, 0.006);    // p, moved half its gap toward the face
+  }
+}
+
+TEST(PolyhedronContact, RandomPairsGivePointsWhereTheCellsTouch)
+{
+  // every point lies within its gap (or, for the conservative rim point, the alert distance) of
+  // both cells: a point away from the contact holds nothing and leaves the contact free
+  Rng rng(5);
+  const double alert = 0.05;
+  int found = 0;
+  for (int t = 0; t < 4000; ++t) {
+    const ConvexBody a = place(make_box(1.2, 0.3, 0.5), random_rotation(rng), Vec3::Zero());
+    const ConvexBody b = place(make_octahedron(0.4), random_rotation(rng), uniform(rng, 0.3, 1.1) * unit_vector(rng));
+    ContactManifold m;
+    if (!collide(a, b, alert, m)) continue;
+    ++found;
+    for (int k = 0; k < m.npoints; ++k) {
+      const ContactPoint &q = m.points[k];
+      const double bound = 0.5 * std::fabs(q.gap) + alert + 1e-12;
+      EXPECT_LE(depth_in(a, q.x), bound) << "trial " << t << " point " << k;
+      EXPECT_LE(depth_in(b, q.x), bound) << "trial " << t << " point " << k;
+    }
+  }
+  EXPECT_GT(found, 500);
+}
+
 TEST(PolyhedronContact, RandomPairsAgreeWithTheSupportFunction)
 {
   // a point's gap is never below the separation of the two bodies along the contact normal,
