@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 namespace bcm {
 
@@ -61,6 +62,13 @@ void place(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out
   }
   out.center = R * body.center + x;
   out.radius = body.radius;
+}
+
+double depth_in(const ConvexBody &b, const Vec3 &x)
+{
+  double d = -std::numeric_limits<double>::max();
+  for (std::size_t f = 0; f < b.normal.size(); ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
+  return d;
 }
 
 double memory_bytes(const ConvexBody &b)

@@ -27,6 +27,10 @@ struct ConvexBody {
 // bytes held by b's arrays, itself included
 double memory_bytes(const ConvexBody &b);
 
+// the largest signed distance of x to b's face planes: < 0 inside b (minus the depth), else a
+// lower bound of the distance to b
+double depth_in(const ConvexBody &b, const Vec3 &x);
+
 // `shape` in the world frame; `center` a point inside it (the cell's centroid)
 ConvexBody convex_body(const Polyhedron &shape, const Vec3 &center);
 

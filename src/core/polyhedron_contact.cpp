@@ -122,15 +122,6 @@ void closest_points(const Vec3 &p1, const Vec3 &d1, const Vec3 &p2, const Vec3 &
   c2 = p2 + t * d2;
 }
 
-// the largest signed distance of x to b's face planes: < 0 inside b (minus the depth), else a
-// lower bound of the distance to b
-double depth_in(const ConvexBody &b, const Vec3 &x)
-{
-  double d = -BIG;
-  for (std::size_t f = 0; f < b.normal.size(); ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
-  return d;
-}
-
 // clip polygon `poly` by the half-space m . x <= c (Sutherland-Hodgman)
 void clip(std::vector<Vec3> &poly, const Vec3 &m, double c, std::vector<Vec3> &tmp)
 {

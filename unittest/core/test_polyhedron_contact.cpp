@@ -84,16 +84,6 @@ TEST(PolyhedronContact, CrossedEdges)
   EXPECT_NEAR((m.points[0].x - Vec3(0, 0, r + 0.01)).norm(), 0.0, 1e-12);
 }
 
-namespace {
-// the largest signed distance of x to b's face planes: < 0 inside b, else at most its distance
-double depth_in(const ConvexBody &b, const Vec3 &x)
-{
-  double d = -1e300;
-  for (std::size_t f = 0; f < b.normal.size(); ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
-  return d;
-}
-}    // namespace
-
 TEST(PolyhedronContact, AVertexThroughTheRimGetsThePointNotTheLowestVertexBesideTheFace)
 {
   // a ridge whose end vertex p dips 0.01 into a unit cube's top face near its rim (x = 0.5);
@@ -308,4 +298,14 @@ TEST(ConvexBody, PlacedFromItsBodyFrameIsTheBodyBuiltWhereItIs)
     EXPECT_LT((placed.center - x).norm(), 1e-15);
     EXPECT_NEAR(placed.radius, built.radius, 1e-14);
   }
+}
+
+TEST(ConvexBody, DepthInIsTheDepthInsideAndALowerBoundOfTheDistanceOutside)
+{
+  const ConvexBody cube = convex_body(make_box(1, 1, 1), Vec3::Zero());
+  EXPECT_NEAR(depth_in(cube, Vec3::Zero()), -0.5, 1e-15);
+  EXPECT_NEAR(depth_in(cube, Vec3(0.4, -0.1, 0.2)), -0.1, 1e-15);    // nearest face x = 0.5
+  EXPECT_NEAR(depth_in(cube, Vec3(0.7, 0, 0)), 0.2, 1e-15);
+  // beside an edge: 0.2 from both face planes, 0.2 sqrt(2) from the cube
+  EXPECT_NEAR(depth_in(cube, Vec3(0.7, 0.7, 0)), 0.2, 1e-15);
 }
