@@ -125,9 +125,11 @@ def main(folders):
 
     for f, r in runs:
         loaded = [i for s, i in zip(r["sigma_h_over_eta"], r.get("inertial", [])) if s > 0.01]
-        lost = [k for k in range(len(r["step"])) if r["lt_over_Nb0"][k] + r["ls_over_Nb0"][k] > 0]
-        half = [k for k in range(len(r["step"])) if r["carried"][k] >= 0.5 * r["eta"]]
-        strained = [k for k in range(len(r["step"])) if r["eps_h"][k] >= 0.05]
+        # the first row where each holds (None: none)
+        rows = range(len(r["step"]))
+        lost = next((k for k in rows if r["lt_over_Nb0"][k] + r["ls_over_Nb0"][k] > 0), None)
+        half = next((k for k in rows if r["carried"][k] >= 0.5 * r["eta"]), None)
+        strained = next((k for k in rows if r["eps_h"][k] >= 0.05), None)
         print(f"{f}: {len(r['step'])} rows; largest sigma_h/eta {r['carried'][-1] / r['eta']:.3f} (final "
               f"{r['sigma_h_over_eta'][-1]:.3f}), eps_h {r['eps_h'][-1]:.4f}, e {r['e'][-1]:.4f} (from "
               f"{r['e'][0]:.4f}), B_r {r['B_r'][-1]:.4f}, l_t/N_b0 {r['lt_over_Nb0'][-1]:.4f}, l_s/N_b0 "
@@ -135,9 +137,9 @@ def main(folders):
               + (f", largest inertial number while the wall carries more than 0.01 eta {max(loaded):.2e}"
                  if loaded else "")
               # the rows are every `every` steps: the first loss and the sweeps are those sampled
-              + (f"; first bond lost by sigma_h/eta {r['carried'][lost[0]] / r['eta']:.3f}" if lost else "")
-              + (f"; B_r {r['B_r'][half[0]]:.4f} at 0.5 eta" if half else "")
-              + (f", {r['B_r'][strained[0]]:.4f} at eps_h 0.05" if strained else "")
+              + (f"; first bond lost by sigma_h/eta {r['carried'][lost] / r['eta']:.3f}" if lost is not None else "")
+              + (f"; B_r {r['B_r'][half]:.4f} at 0.5 eta" if half is not None else "")
+              + (f", {r['B_r'][strained]:.4f} at eps_h 0.05" if strained is not None else "")
               + f"; mean sweeps per step {sum(r['sweeps']) / len(r['sweeps']):.0f} (sampled rows)")
 
 
