@@ -11,6 +11,8 @@ namespace {
 
 using Mat63 = Eigen::Matrix<double, 6, 3>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
+// the velocities of one block's cells, with no allocation
+using BlockVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6 * BodyBlocks::MAX_CELLS, 1>;
 
 // the generalized force (force, torque) on one body of point c per unit local impulse on b
 Mat63 side_map(const SolverContact &c, bool b_side)
@@ -130,13 +132,14 @@ void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vect
       self.w += self.inv_inertia * g.tail<3>();
       continue;
     }
-    // the block's response K^-1 H dr, cell by cell: fixed-size products, no temporary vector
+    // the block's response K^-1 H dr: the six columns of the body are contiguous in K^-1, one
+    // product over them (a vector on the stack), then shared out to the cells
     const Block &blk = blocks[bl];
-    const int col = 6 * slot[body];
+    const BlockVector dv = blk.Kinv.middleCols<6>(6 * slot[body]) * g;
     for (int k = 0; k < int(blk.cells.size()); k++) {
       SolverBody &m = bodies[blk.cells[k]];
-      m.v.noalias() += blk.Kinv.block<3, 6>(6 * k, col) * g;
-      m.w.noalias() += blk.Kinv.block<3, 6>(6 * k + 3, col) * g;
+      m.v += dv.segment<3>(6 * k);
+      m.w += dv.segment<3>(6 * k + 3);
     }
   }
 }
