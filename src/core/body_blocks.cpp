@@ -34,8 +34,10 @@ Eigen::Matrix<double, 6, 6> inverse_mass(const SolverBody &b)
   return m;
 }
 
-// add a block's velocity change dv (6 per cell) to its cells
-void add_to_cells(const std::vector<int> &cells, const Eigen::VectorXd &dv, std::vector<SolverBody> &bodies)
+// add a block's velocity change dv (6 per cell) to its cells; a Ref, so that a vector on the stack
+// is read in place
+void add_to_cells(const std::vector<int> &cells, const Eigen::Ref<const Eigen::VectorXd> &dv,
+                  std::vector<SolverBody> &bodies)
 {
   for (int k = 0; k < int(cells.size()); k++) {
     SolverBody &m = bodies[cells[k]];
@@ -136,11 +138,7 @@ void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vect
     // product over them (a vector on the stack), then shared out to the cells
     const Block &blk = blocks[bl];
     const BlockVector dv = blk.Kinv.middleCols<6>(6 * slot[body]) * g;
-    for (int k = 0; k < int(blk.cells.size()); k++) {
-      SolverBody &m = bodies[blk.cells[k]];
-      m.v += dv.segment<3>(6 * k);
-      m.w += dv.segment<3>(6 * k + 3);
-    }
+    add_to_cells(blk.cells, dv, bodies);
   }
 }
 
