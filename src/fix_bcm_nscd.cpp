@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <numeric>
 
 using namespace LAMMPS_NS;
@@ -72,36 +73,6 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
     if (key == "theta") {
       s.theta = utils::numeric(FLERR, value(), false, lmp);
       if (!(s.theta >= 0.5 && s.theta <= 1.0)) error->all(FLERR, "Fix bcm/nscd theta must be in [0.5, 1], got {}", s.theta);
-    } else if (key == "tol") {
-      s.nlgs.tol = utils::numeric(FLERR, value(), false, lmp);
-      if (!(s.nlgs.tol > 0.0)) error->all(FLERR, "Fix bcm/nscd tol must be positive, got {}", s.nlgs.tol);
-    } else if (key == "sweeps") {
-      s.nlgs.max_sweeps = utils::inumeric(FLERR, value(), false, lmp);
-      if (s.nlgs.max_sweeps < 1) error->all(FLERR, "Fix bcm/nscd sweeps must be at least 1, got {}", s.nlgs.max_sweeps);
-    } else if (key == "check") {
-      s.nlgs.check_every = utils::inumeric(FLERR, value(), false, lmp);
-      if (s.nlgs.check_every < 1) error->all(FLERR, "Fix bcm/nscd check must be at least 1, got {}", s.nlgs.check_every);
-    } else if (key == "relax") {
-      s.nlgs.relax = utils::numeric(FLERR, value(), false, lmp);
-      if (!(s.nlgs.relax > 0.0 && s.nlgs.relax <= 1.0))
-        error->all(FLERR, "Fix bcm/nscd relax must be in (0, 1], got {}", s.nlgs.relax);
-    } else if (key == "stall") {
-      s.nlgs.stall_sweeps = utils::inumeric(FLERR, value(), false, lmp);
-      if (s.nlgs.stall_sweeps < 0)
-        error->all(FLERR, "Fix bcm/nscd stall must be 0 (off) or a number of sweeps, got {}", s.nlgs.stall_sweeps);
-    } else if (key == "groups") {
-      s.nlgs.group_inner = utils::inumeric(FLERR, value(), false, lmp);
-      if (s.nlgs.group_inner < 0)
-        error->all(FLERR, "Fix bcm/nscd groups must be 0 (off) or a number of iterations, got {}", s.nlgs.group_inner);
-    } else if (key == "order") {
-      const std::string o = value();
-      if (o == "forward") s.nlgs.order = bcm::SweepOrder::forward;
-      else if (o == "alternate") s.nlgs.order = bcm::SweepOrder::alternate;
-      else if (o == "random") s.nlgs.order = bcm::SweepOrder::random;
-      else error->all(FLERR, "Fix bcm/nscd order must be forward, alternate or random, got {}", o);
-    } else if (key == "seed") {
-      s.seed = utils::inumeric(FLERR, value(), false, lmp);
-      if (s.seed <= 0) error->all(FLERR, "Fix bcm/nscd seed must be positive, got {}", s.seed);
     } else if (key == "alert") {
       s.alert = utils::numeric(FLERR, value(), false, lmp);
       if (!(s.alert > 0.0)) error->all(FLERR, "Fix bcm/nscd alert distance must be positive, got {}", s.alert);
@@ -122,7 +93,7 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
     } else if (key == "wall") {
       iarg = walls->parse(iarg, narg, arg);
       continue;
-    } else {
+    } else if (!solver_keyword(key, [&] { return value(); })) {
       error->all(FLERR, "Unknown fix bcm/nscd keyword {}", key);
     }
     iarg += 2;
@@ -146,6 +117,58 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
   comm_forward = BCMRankExchange::COMM_SIZE;
   comm_reverse = BCMRankExchange::COMM_SIZE;
   restart_global = 1;
+}
+
+// a keyword of the NLGS (tol, sweeps, check, relax, stall, groups, order, seed), from the fix
+// command or from fix_modify; false if `key` is none of them
+bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<const char *()> &value)
+{
+  bcm::NlgsOptions &o = settings.nlgs;
+  if (key == "tol") {
+    o.tol = utils::numeric(FLERR, value(), false, lmp);
+    if (!(o.tol > 0.0)) error->all(FLERR, "Fix bcm/nscd tol must be positive, got {}", o.tol);
+  } else if (key == "sweeps") {
+    o.max_sweeps = utils::inumeric(FLERR, value(), false, lmp);
+    if (o.max_sweeps < 1) error->all(FLERR, "Fix bcm/nscd sweeps must be at least 1, got {}", o.max_sweeps);
+  } else if (key == "check") {
+    o.check_every = utils::inumeric(FLERR, value(), false, lmp);
+    if (o.check_every < 1) error->all(FLERR, "Fix bcm/nscd check must be at least 1, got {}", o.check_every);
+  } else if (key == "relax") {
+    o.relax = utils::numeric(FLERR, value(), false, lmp);
+    if (!(o.relax > 0.0 && o.relax <= 1.0)) error->all(FLERR, "Fix bcm/nscd relax must be in (0, 1], got {}", o.relax);
+  } else if (key == "stall") {
+    o.stall_sweeps = utils::inumeric(FLERR, value(), false, lmp);
+    if (o.stall_sweeps < 0)
+      error->all(FLERR, "Fix bcm/nscd stall must be 0 (off) or a number of sweeps, got {}", o.stall_sweeps);
+  } else if (key == "groups") {
+    o.group_inner = utils::inumeric(FLERR, value(), false, lmp);
+    if (o.group_inner < 0)
+      error->all(FLERR, "Fix bcm/nscd groups must be 0 (off) or a number of iterations, got {}", o.group_inner);
+  } else if (key == "order") {
+    const std::string v = value();
+    if (v == "forward") o.order = bcm::SweepOrder::forward;
+    else if (v == "alternate") o.order = bcm::SweepOrder::alternate;
+    else if (v == "random") o.order = bcm::SweepOrder::random;
+    else error->all(FLERR, "Fix bcm/nscd order must be forward, alternate or random, got {}", v);
+  } else if (key == "seed") {
+    settings.seed = utils::inumeric(FLERR, value(), false, lmp);
+    if (settings.seed <= 0) error->all(FLERR, "Fix bcm/nscd seed must be positive, got {}", settings.seed);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// fix_modify ID keyword value ...: the solver's keywords, changed between runs without losing
+// the walls' state or the contact history
+int FixBCMNSCD::modify_param(int narg, char **arg)
+{
+  const std::string key = arg[0];
+  auto value = [&]() -> const char * {
+    if (narg < 2) utils::missing_cmd_args(FLERR, "fix_modify " + std::string(id) + " " + key, error);
+    return arg[1];
+  };
+  return solver_keyword(key, value) ? 2 : 0;
 }
 
 FixBCMNSCD::~FixBCMNSCD()

@@ -57,8 +57,10 @@ class FixBCMNSCD : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
   double memory_usage() override;
+  int modify_param(int, char **) override;
 
  private:
+  bool solver_keyword(const std::string &key, const std::function<const char *()> &value);
   struct Settings {
     double theta = 0.5;
     double alert = -1.0;          // < 0: 2% of the largest cell radius

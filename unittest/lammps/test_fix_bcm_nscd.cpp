@@ -387,6 +387,49 @@ TEST_F(FixNSCDTest, RestartContinuesIdentically)
   EXPECT_NEAR(vec(8 + 5 * 3 + 2), force_a, 1e-9 * std::fabs(force_a) + 1e-12);
 }
 
+// fix_modify changes the solver between runs as a restart with the new keywords would: the
+// walls and the contact history carry over
+TEST_F(FixNSCDTest, FixModifyChangesTheSolverBetweenRunsAsARestartWould)
+{
+  const std::string setup = style +
+      "region box block 0 4 0 4 0 12\n"
+      "create_box 1 box bond/types 1 extra/bond/per/atom 4\n"
+      "mass 1 1.0\n"
+      "create_grains 30 box 3 cells 1 vertices 20 diameter 0.8 1.2 spacing 1.2\n";
+  const std::string walls = "wall zlo fixed 0.0 wall xlo fixed 0.0 wall xhi fixed 4.0 wall ylo fixed 0.0 "
+                            "wall yhi fixed 4.0 wall zhi velocity 11.0 -0.5";
+  // the fixes, with `keys` among fix bcm/nscd's keywords
+  auto with = [&](const std::string &keys) {
+    return "neighbor 0.2 bin\nneigh_modify every 1 delay 0 check yes\n"
+           "fix g all gravity 1.0 vector 0 0 -1\n"
+           "fix nscd all bcm/nscd mu 0.4 tol 1e-4 alert 0.05 " +
+        walls + " " + keys + "\ntimestep 0.005\n";
+  };
+  run(setup + with("") + "run 300 post no");
+  const auto plain = state();
+  run("clear\n" + setup + with("") + "run 150 post no\nfix_modify nscd order random seed 5 check 5\nrun 150 post no");
+  const auto modified = state();
+  const double lid = vec(8 + 5 * 3);
+  const std::string file = prefix + "modify.restart";
+  run("clear\n" + setup + with("") + "run 150 post no\nwrite_restart " + file);
+  run("clear\nread_restart " + file + "\ncomm_modify vel yes\n" + with("order random seed 5 check 5") + "run 150 post no");
+  const auto restarted = state();
+  ASSERT_EQ(modified.size(), restarted.size());
+  double same = 0.0, changed = 0.0;
+  for (const auto &[tag, c] : modified)
+    for (int d = 0; d < 3; ++d) {
+      same = std::max(same, std::fabs(c.x[d] - restarted.at(tag).x[d]));
+      changed = std::max(changed, std::fabs(c.x[d] - plain.at(tag).x[d]));
+    }
+  if (me == 0)
+    std::fprintf(stderr, "[ fix_modify ] against the restart %.3g, against the old order %.3g\n", same, changed);
+  EXPECT_LT(same, 1e-12);
+  EXPECT_DOUBLE_EQ(vec(8 + 5 * 3), lid);
+  // the new order took effect: the cells end elsewhere than with the old one (by the solver's
+  // tolerance, far above rounding)
+  EXPECT_GT(changed, 1e-9);
+}
+
 // ---- bad input ------------------------------------------------------------------------------
 
 TEST_F(FixNSCDTest, Errors)
@@ -403,6 +446,9 @@ TEST_F(FixNSCDTest, Errors)
   TEST_FAILURE(".*wall vmax applies to stress walls only.*", command("fix b all bcm/nscd wall zhi fixed 5.0 vmax 1"););
   TEST_FAILURE(".*tol must be positive.*", command("fix b all bcm/nscd tol 0"););
   TEST_FAILURE(".*stall must be 0 \\(off\\) or a number of sweeps, got -1.*", command("fix b all bcm/nscd stall -1"););
+  TEST_FAILURE(".*order must be forward, alternate or random, got sideways.*", command("fix_modify nscd order sideways"););
+  TEST_FAILURE(".*Fix nscd bcm/nscd does not support fix_modify mu command.*", command("fix_modify nscd mu 0.1"););
+  TEST_FAILURE(".*fix_modify nscd tol.*", command("fix_modify nscd tol"););
   TEST_FAILURE(".*both integrate the same atoms.*", {
     command("fix n2 all nve/body");
     command("run 0 post no");
