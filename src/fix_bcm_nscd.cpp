@@ -149,7 +149,8 @@ bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<cons
     if (v == "forward") o.order = bcm::SweepOrder::forward;
     else if (v == "alternate") o.order = bcm::SweepOrder::alternate;
     else if (v == "random") o.order = bcm::SweepOrder::random;
-    else error->all(FLERR, "Fix bcm/nscd order must be forward, alternate or random, got {}", v);
+    else if (v == "random/cell") o.order = bcm::SweepOrder::random_cells;
+    else error->all(FLERR, "Fix bcm/nscd order must be forward, alternate, random or random/cell, got {}", v);
   } else if (key == "seed") {
     settings.seed = utils::inumeric(FLERR, value(), false, lmp);
     if (settings.seed <= 0) error->all(FLERR, "Fix bcm/nscd seed must be positive, got {}", settings.seed);

@@ -6,6 +6,7 @@
 #include "core/random.h"
 
 #include <limits>
+#include <numeric>
 #include <utility>
 
 namespace bcm {
@@ -19,6 +20,25 @@ void apply_warm_start(std::vector<SolverContact> &contacts, std::vector<SolverBo
     if (c.r.squaredNorm() > 0.0 && !(blocks && blocks->solves(c))) apply_point_impulse(c, c.r, bodies, blocks);
   exchange.end_sweep(bodies);
 }
+
+namespace {
+
+// where the runs of points with the same first body start in `swept`, and its size at the end
+std::vector<int> runs_by_first_body(const std::vector<SolverContact> &contacts, const std::vector<int> &swept)
+{
+  std::vector<int> start;
+  for (std::size_t k = 0; k < swept.size(); k++)
+    if (k == 0 || contacts[swept[k]].a != contacts[swept[k - 1]].a) start.push_back(int(k));
+  start.push_back(int(swept.size()));
+  return start;
+}
+
+template <class T> void shuffle(std::vector<T> &v, Rng &rng)
+{
+  for (int k = int(v.size()) - 1; k > 0; k--) std::swap(v[k], v[int(uniform01(rng) * (k + 1))]);
+}
+
+}    // namespace
 
 NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<int> &order,
                       std::vector<SolverBody> &bodies, const NlgsOptions &opt, RankExchange &exchange,
@@ -34,6 +54,12 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     if (!(blocks && blocks->solves(contacts[k]))) swept.push_back(k);
   const std::vector<int> backward(swept.rbegin(), swept.rend());
   std::vector<int> shuffled = swept;
+  std::vector<int> run_start, runs;
+  if (opt.order == SweepOrder::random_cells) {
+    run_start = runs_by_first_body(contacts, swept);
+    runs.resize(run_start.size() - 1);
+    std::iota(runs.begin(), runs.end(), 0);
+  }
   ContactGroups groups;
   std::vector<int> group_order;
   if (opt.group_inner > 0) groups.build(contacts, swept, bodies, blocks);
@@ -45,7 +71,12 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     const std::vector<int> *ord = &swept;
     if (opt.order == SweepOrder::alternate && (res.sweeps % 2)) ord = &backward;
     if (opt.order == SweepOrder::random) {
-      for (int k = int(shuffled.size()) - 1; k > 0; k--) std::swap(shuffled[k], shuffled[int(uniform01(rng) * (k + 1))]);
+      shuffle(shuffled, rng);
+      ord = &shuffled;
+    } else if (opt.order == SweepOrder::random_cells) {
+      shuffle(runs, rng);
+      shuffled.clear();
+      for (int r : runs) shuffled.insert(shuffled.end(), swept.begin() + run_start[r], swept.begin() + run_start[r + 1]);
       ord = &shuffled;
     }
     exchange.begin_sweep(bodies);

@@ -12,7 +12,10 @@
 
 namespace bcm {
 
-enum class SweepOrder { forward, alternate, random };
+// random: a permutation of the points per sweep; random_cells: of the points' first bodies, each
+// body's points swept together in their order, which reads a cell's and its grain's data once
+// for all its points instead of once per point
+enum class SweepOrder { forward, alternate, random, random_cells };
 
 struct NlgsOptions {
   double tol = 1.0e-4;        // Quad norm tolerance

@@ -192,9 +192,10 @@ TEST(NlgsSolver, NothingToSolveIsConverged)
 TEST(NlgsSolver, EveryOrderReachesTheSameImpulseAndRandomIsReproducible)
 {
   const double g = 9.81, h = 1e-3;
-  Vec3 p[3], vrand[2];
-  const SweepOrder orders[3] = {SweepOrder::forward, SweepOrder::alternate, SweepOrder::random};
-  for (int run = 0; run < 4; run++) {
+  Vec3 p[4], vrand[2];
+  const SweepOrder orders[4] = {SweepOrder::forward, SweepOrder::alternate, SweepOrder::random,
+                                SweepOrder::random_cells};
+  for (int run = 0; run < 5; run++) {
     std::vector<SolverBody> bodies = {SolverBody(), cube()};
     // slow enough for friction to stop it within the step: the total impulse is determined
     bodies[1].v = Vec3(0.001, -0.0005, -g * h);
@@ -203,17 +204,52 @@ TEST(NlgsSolver, EveryOrderReachesTheSameImpulseAndRandomIsReproducible)
     NlgsOptions opt;
     opt.tol = 1e-9;
     opt.check_every = 1;
-    opt.order = orders[std::min(run, 2)];
+    opt.order = orders[run < 4 ? run : 2];
     opt.seed = 7;
     RankExchange serial;
     EXPECT_TRUE(nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 4).converged);
-    if (run < 3) p[run] = total_impulse(contacts);
-    if (run >= 2) vrand[run - 2] = bodies[1].v;
+    if (run < 4) p[run] = total_impulse(contacts);
+    if (run == 2 || run == 4) vrand[run / 2 - 1] = bodies[1].v;
   }
   // the cube stops: the impulse is minus its momentum, whatever the order
-  for (int k = 0; k < 3; k++) EXPECT_NEAR((p[k] - Vec3(-0.001, 0.0005, g * h)).norm(), 0.0, 1e-7 * g * h);
-  EXPECT_NEAR((p[1] - p[0]).norm(), 0.0, 1e-7 * g * h);
-  EXPECT_NEAR((p[2] - p[0]).norm(), 0.0, 1e-7 * g * h);
+  for (int k = 0; k < 4; k++) EXPECT_NEAR((p[k] - Vec3(-0.001, 0.0005, g * h)).norm(), 0.0, 1e-7 * g * h);
+  for (int k = 1; k < 4; k++) EXPECT_NEAR((p[k] - p[0]).norm(), 0.0, 1e-7 * g * h);
   EXPECT_EQ(vrand[0], vrand[1]);    // the same seed and stream: the same sweeps, bit for bit
+}
+
+// random_cells sweeps the points of each first body together, in a random order of the bodies:
+// a stack of three cubes on the ground carries 3, 2 and 1 weights through its four faces, as in
+// the forward order
+TEST(NlgsSolver, RandomOrderOfCellsCarriesAStack)
+{
+  const double g = 9.81, h = 1e-3;
+  double forward[3] = {0, 0, 0};
+  for (SweepOrder order : {SweepOrder::forward, SweepOrder::random_cells}) {
+    std::vector<SolverBody> bodies = {SolverBody(), cube(), cube(), cube()};
+    std::vector<SolverContact> contacts;
+    for (int k = 0; k < 3; k++) {
+      bodies[k + 1].v = Vec3(0.0, 0.0, -g * h);
+      for (double x : {-0.5, 0.5})
+        for (double y : {-0.5, 0.5})
+          contacts.push_back(point(bodies, k, k + 1, Vec3(x, y, k == 0 ? -0.5 : 0.5), Vec3(x, y, -0.5), Vec3::UnitZ()));
+    }
+    NlgsOptions opt;
+    opt.tol = 1e-10;
+    opt.check_every = 1;
+    opt.max_sweeps = 100000;
+    opt.order = order;
+    opt.seed = 3;
+    RankExchange serial;
+    const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, serial, 12);
+    EXPECT_TRUE(res.converged);
+    for (int k = 0; k < 3; k++) {
+      double carried = 0.0;
+      for (int j = 0; j < 4; j++) carried += (contacts[4 * k + j].frame.transpose() * contacts[4 * k + j].r).z();
+      EXPECT_NEAR(carried, (3 - k) * g * h, 1e-7 * g * h) << "face " << k;
+      if (order == SweepOrder::forward) forward[k] = carried;
+      else EXPECT_NEAR(carried, forward[k], 1e-7 * g * h);
+    }
+    for (int k = 1; k < 4; k++) EXPECT_LT(bodies[k].v.norm(), 1e-7 * g * h);
+  }
 }
 
