@@ -257,6 +257,8 @@ TEST_F(BadInput, WallsAndTimeStep)
       {"dt0", "fix nscd all bcm/nscd", "f f f", "", "needs a positive time step, got timestep 0", "0"},
       {"dtneg", "fix nscd all bcm/nscd", "f f f", "", "needs a positive time step, got timestep -1e-06", "-1e-6"},
       {"groups", "fix nscd all bcm/nscd groups -1", "f f f", "", "groups must be 0 \\(off\\) or a number of iterations, got -1"},
+      {"modorder", "fix nscd all bcm/nscd\nfix_modify nscd order sideways", "f f f", "",
+       "order must be forward, alternate, random or random/cell, got sideways"},
   };
   for (const auto &c : cases)
     expect_error(c.name, run_data("walls.data", c.fix, c.boundary, c.before, c.dt), c.pattern);

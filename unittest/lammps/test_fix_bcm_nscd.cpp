@@ -120,6 +120,35 @@ std::string pile_input(const std::string &extra_fix = "", int steps = 1000)
       std::to_string(steps) + " post no\n";
 }
 
+// 30 cells poured into a 4 x 4 box under a lid moving down: the sample of the restart and
+// fix_modify tests, with `keys` added to fix bcm/nscd's keywords
+std::string lid_pile_setup()
+{
+  return style +
+      "region box block 0 4 0 4 0 12\n"
+      "create_box 1 box bond/types 1 extra/bond/per/atom 4\n"
+      "mass 1 1.0\n"
+      "create_grains 30 box 3 cells 1 vertices 20 diameter 0.8 1.2 spacing 1.2\n";
+}
+
+std::string lid_pile_fixes(const std::string &keys = "")
+{
+  return "neighbor 0.2 bin\nneigh_modify every 1 delay 0 check yes\n"
+         "fix g all gravity 1.0 vector 0 0 -1\n"
+         "fix nscd all bcm/nscd mu 0.4 tol 1e-4 alert 0.05 wall zlo fixed 0.0 wall xlo fixed 0.0 "
+         "wall xhi fixed 4.0 wall ylo fixed 0.0 wall yhi fixed 4.0 wall zhi velocity 11.0 -0.5" +
+      (keys.empty() ? "" : " " + keys) + "\ntimestep 0.005\n";
+}
+
+// the largest difference of a cell's position between two states
+double max_dx(const std::map<tagint, CellState> &a, const std::map<tagint, CellState> &b)
+{
+  double dx = 0.0;
+  for (const auto &[tag, c] : a)
+    for (int d = 0; d < 3; ++d) dx = std::max(dx, std::fabs(c.x[d] - b.at(tag).x[d]));
+  return dx;
+}
+
 }    // namespace
 
 class FixNSCDTest : public bcm_testing::Test {
@@ -361,16 +390,7 @@ TEST_F(FixNSCDTest, PackingIsTheSameOnOneRankAndOnAll)
 
 TEST_F(FixNSCDTest, RestartContinuesIdentically)
 {
-  const std::string setup = style +
-      "region box block 0 4 0 4 0 12\n"
-      "create_box 1 box bond/types 1 extra/bond/per/atom 4\n"
-      "mass 1 1.0\n"
-      "create_grains 30 box 3 cells 1 vertices 20 diameter 0.8 1.2 spacing 1.2\n";
-  const std::string fixes = "neighbor 0.2 bin\nneigh_modify every 1 delay 0 check yes\n"
-                            "fix g all gravity 1.0 vector 0 0 -1\n"
-                            "fix nscd all bcm/nscd mu 0.4 tol 1e-4 alert 0.05 wall zlo fixed 0.0 wall xlo fixed 0.0 "
-                            "wall xhi fixed 4.0 wall ylo fixed 0.0 wall yhi fixed 4.0 wall zhi velocity 11.0 -0.5\n"
-                            "timestep 0.005\n";
+  const std::string setup = lid_pile_setup(), fixes = lid_pile_fixes();
   run(setup + fixes + "run 300 post no");
   const auto a = state();
   const double lid_a = vec(8 + 5 * 3), force_a = vec(8 + 5 * 3 + 2);
@@ -379,10 +399,7 @@ TEST_F(FixNSCDTest, RestartContinuesIdentically)
   run("clear\nread_restart " + file + "\ncomm_modify vel yes\n" + fixes + "run 150 post no");
   const auto b = state();
   ASSERT_EQ(a.size(), b.size());
-  double dx = 0.0;
-  for (const auto &[tag, c] : a)
-    for (int d = 0; d < 3; ++d) dx = std::max(dx, std::fabs(c.x[d] - b.at(tag).x[d]));
-  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(max_dx(a, b), 1e-12);
   EXPECT_DOUBLE_EQ(vec(8 + 5 * 3), lid_a);
   EXPECT_NEAR(vec(8 + 5 * 3 + 2), force_a, 1e-9 * std::fabs(force_a) + 1e-12);
 }
@@ -391,36 +408,18 @@ TEST_F(FixNSCDTest, RestartContinuesIdentically)
 // walls and the contact history carry over
 TEST_F(FixNSCDTest, FixModifyChangesTheSolverBetweenRunsAsARestartWould)
 {
-  const std::string setup = style +
-      "region box block 0 4 0 4 0 12\n"
-      "create_box 1 box bond/types 1 extra/bond/per/atom 4\n"
-      "mass 1 1.0\n"
-      "create_grains 30 box 3 cells 1 vertices 20 diameter 0.8 1.2 spacing 1.2\n";
-  const std::string walls = "wall zlo fixed 0.0 wall xlo fixed 0.0 wall xhi fixed 4.0 wall ylo fixed 0.0 "
-                            "wall yhi fixed 4.0 wall zhi velocity 11.0 -0.5";
-  // the fixes, with `keys` among fix bcm/nscd's keywords
-  auto with = [&](const std::string &keys) {
-    return "neighbor 0.2 bin\nneigh_modify every 1 delay 0 check yes\n"
-           "fix g all gravity 1.0 vector 0 0 -1\n"
-           "fix nscd all bcm/nscd mu 0.4 tol 1e-4 alert 0.05 " +
-        walls + " " + keys + "\ntimestep 0.005\n";
-  };
-  run(setup + with("") + "run 300 post no");
+  const std::string setup = lid_pile_setup(), keys = "order random seed 5 check 5";
+  run(setup + lid_pile_fixes() + "run 300 post no");
   const auto plain = state();
-  run("clear\n" + setup + with("") + "run 150 post no\nfix_modify nscd order random seed 5 check 5\nrun 150 post no");
+  run("clear\n" + setup + lid_pile_fixes() + "run 150 post no\nfix_modify nscd " + keys + "\nrun 150 post no");
   const auto modified = state();
   const double lid = vec(8 + 5 * 3);
   const std::string file = prefix + "modify.restart";
-  run("clear\n" + setup + with("") + "run 150 post no\nwrite_restart " + file);
-  run("clear\nread_restart " + file + "\ncomm_modify vel yes\n" + with("order random seed 5 check 5") + "run 150 post no");
+  run("clear\n" + setup + lid_pile_fixes() + "run 150 post no\nwrite_restart " + file);
+  run("clear\nread_restart " + file + "\ncomm_modify vel yes\n" + lid_pile_fixes(keys) + "run 150 post no");
   const auto restarted = state();
   ASSERT_EQ(modified.size(), restarted.size());
-  double same = 0.0, changed = 0.0;
-  for (const auto &[tag, c] : modified)
-    for (int d = 0; d < 3; ++d) {
-      same = std::max(same, std::fabs(c.x[d] - restarted.at(tag).x[d]));
-      changed = std::max(changed, std::fabs(c.x[d] - plain.at(tag).x[d]));
-    }
+  const double same = max_dx(modified, restarted), changed = max_dx(modified, plain);
   if (me == 0)
     std::fprintf(stderr, "[ fix_modify ] against the restart %.3g, against the old order %.3g\n", same, changed);
   EXPECT_LT(same, 1e-12);
