@@ -168,15 +168,16 @@ void ContactGroups::order(const std::vector<int> &point_order, std::vector<int> 
 
 QuadSums ContactGroups::sweep(std::vector<SolverContact> &points, const std::vector<int> &group_order,
                               std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks, int inner,
-                              double inner_tol)
+                              double inner_tol, bool measured)
 {
   QuadSums q;
+  QuadSums *qp = measured ? &q : nullptr;
   std::vector<Vec3> &u = scratch.u, &r0 = scratch.r0;
   for (int gi : group_order) {
     const Group &g = groups[gi];
     const int m = int(g.points.size());
     if (m == 1) {
-      update_point(points[g.points[0]], bodies, relax, blocks, q);
+      update_point(points[g.points[0]], bodies, relax, blocks, qp);
       continue;
     }
     // u: the points' relative velocities, kept up to date through the coupling
@@ -203,7 +204,7 @@ QuadSums ContactGroups::sweep(std::vector<SolverContact> &points, const std::vec
     }
     for (int i = 0; i < m; i++) {
       const SolverContact &c = points[g.points[i]];
-      add_point_update(q, c, r0[i]);
+      if (measured) add_point_update(q, c, r0[i]);
       apply_point_impulse(c, c.r - r0[i], bodies, blocks);
     }
   }

@@ -33,10 +33,10 @@ class ContactGroups {
 
   // one sweep over the groups in `group_order`: each group makes at most `inner` passes over its
   // own points (the direct step before the second), until the change of a pass is below
-  // inner_tol of its impulses
+  // inner_tol of its impulses; the Quad sums of its updates when `measured` (core/nlgs.h, sweep)
   QuadSums sweep(std::vector<SolverContact> &points, const std::vector<int> &group_order,
                  std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks, int inner,
-                 double inner_tol);
+                 double inner_tol, bool measured = true);
 
  private:
   struct Group {

@@ -22,7 +22,7 @@ SlideTrial slide_trial(const Mat3 &W, const Vec3 &b, double mu, double phi)
   SlideTrial s;
   s.rn = wd.z() > 0.0 ? -b.z() / wd.z() : -1.0;
   s.r = s.rn * d;
-  const Vec3 u = b + W * s.r;
+  const Vec3 u = b + s.rn * wd;    // W r = r_n W d
   s.g = u.x() * std::sin(phi) - u.y() * std::cos(phi);
   s.h = u.x() * std::cos(phi) + u.y() * std::sin(phi);
   return s;
@@ -37,7 +37,7 @@ SlideTrial slide_trial(const Mat3 &W, const Vec3 &b, double mu, const Vec2 &e)
   SlideTrial s;
   s.rn = wd.z() > 0.0 ? -b.z() / wd.z() : -1.0;
   s.r = s.rn * d;
-  const Vec3 u = b + W * s.r;
+  const Vec3 u = b + s.rn * wd;
   s.g = u.x() * e.y() - u.y() * e.x();
   s.h = u.x() * e.x() + u.y() * e.y();
   return s;
@@ -102,13 +102,13 @@ ContactStatus signorini_coulomb(const Mat3 &W, const Mat3 &Winv, const Vec3 &b, 
   }
   // stick: U = 0
   const Vec3 rs = -(Winv * b);
-  if (rs.z() > 0.0 && std::hypot(rs.x(), rs.y()) <= mu * rs.z()) {
+  if (rs.z() > 0.0 && rs.x() * rs.x() + rs.y() * rs.y() <= mu * mu * rs.z() * rs.z()) {
     r = rs;
     return ContactStatus::stick;
   }
   // slide: first a few secant steps on the direction from the stick trial's, then a bracketed
   // search over the whole circle of directions
-  const double rst = std::hypot(rs.x(), rs.y());
+  const double rst = std::sqrt(rs.x() * rs.x() + rs.y() * rs.y());
   if (rst > 0.0) {
     const Vec2 e0(rs.x() / rst, rs.y() / rst);
     if (slide_near(W, b, mu, e0, r)) return ContactStatus::slide;

@@ -66,23 +66,24 @@ void add_point_update(QuadSums &q, const SolverContact &c, const Vec3 &r0)
 }
 
 void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks,
-                  QuadSums &q)
+                  QuadSums *q)
 {
   // b = U - W r: the velocity this point would have without its own impulse
   Vec3 r = solve_point(c, relative_velocity(c, bodies) - c.W * c.r);
   if (relax != 1.0) r = relax * r + (1.0 - relax) * c.r;
   const Vec3 r0 = c.r;
   c.r = r;
-  add_point_update(q, c, r0);
+  if (q) add_point_update(*q, c, r0);
   apply_point_impulse(c, r - r0, bodies, blocks);
 }
 
 QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &order, std::vector<SolverBody> &bodies,
-               double relax, const BodyBlocks *blocks)
+               double relax, const BodyBlocks *blocks, bool measured)
 {
   QuadSums q;
+  QuadSums *qp = measured ? &q : nullptr;
   for (int k : order)
-    if (!(blocks && blocks->solves(contacts[k]))) update_point(contacts[k], bodies, relax, blocks, q);
+    if (!(blocks && blocks->solves(contacts[k]))) update_point(contacts[k], bodies, relax, blocks, qp);
   return q;
 }
 

@@ -86,15 +86,16 @@ void apply_point_impulse(const SolverContact &c, const Vec3 &dr, std::vector<Sol
 void add_point_update(QuadSums &q, const SolverContact &c, const Vec3 &r0);
 
 // one Gauss-Seidel update of point c: solve, apply the impulse change to its bodies (through
-// the blocks it touches), add to the Quad sums
+// the blocks it touches), add to the Quad sums q (null: the sweep is not measured)
 void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks,
-                  QuadSums &q);
+                  QuadSums *q);
 
-// one sweep over contacts in `order`; returns the Quad sums of its updates. With `blocks`, the
-// points that touch a block move its cells together and its elastic points are solved with it
+// one sweep over contacts in `order`; returns the Quad sums of its updates, or zeros when not
+// `measured` (only the sweeps the convergence test reads need them). With `blocks`, the points
+// that touch a block move its cells together and its elastic points are solved with it
 // (core/body_blocks.h).
 QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &order, std::vector<SolverBody> &bodies,
-               double relax, const BodyBlocks *blocks = nullptr);
+               double relax, const BodyBlocks *blocks = nullptr, bool measured = true);
 
 }    // namespace bcm
 

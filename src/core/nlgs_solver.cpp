@@ -79,17 +79,19 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       for (int r : runs) shuffled.insert(shuffled.end(), swept.begin() + run_start[r], swept.begin() + run_start[r + 1]);
       ord = &shuffled;
     }
+    // the Quad sums of the sweeps the test does not read are not summed
+    const bool checked = (res.sweeps + 1) % opt.check_every == 0 || res.sweeps + 1 == opt.max_sweeps;
     exchange.begin_sweep(bodies);
     QuadSums q;
     if (opt.group_inner > 0) {
       groups.order(*ord, group_order);
-      q = groups.sweep(contacts, group_order, bodies, relax, blocks, opt.group_inner, opt.group_tol);
+      q = groups.sweep(contacts, group_order, bodies, relax, blocks, opt.group_inner, opt.group_tol, checked);
     } else {
-      q = sweep(contacts, *ord, bodies, relax, blocks);
+      q = sweep(contacts, *ord, bodies, relax, blocks, checked);
     }
     exchange.end_sweep(bodies);
     res.sweeps++;
-    if (res.sweeps % opt.check_every == 0 || res.sweeps == opt.max_sweeps) {
+    if (checked) {
       double s[6] = {q.n, q.wr2, q.du2, q.du2r2, q.wrr, q.dur};
       exchange.sum(s, 6);
       QuadSums qa;

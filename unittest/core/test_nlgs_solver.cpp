@@ -253,3 +253,42 @@ TEST(NlgsSolver, RandomOrderOfCellsCarriesAStack)
   }
 }
 
+
+// the Quad sums are only summed on the sweeps the convergence test reads: a sweep that is not
+// measured moves exactly the same impulses and returns no sums, and the solver still stops on
+// a checked sweep with the residual of that sweep
+TEST(NlgsSolver, OnlyTheCheckedSweepsAreMeasured)
+{
+  auto sliding_cube = [] {
+    std::vector<SolverBody> bodies = {SolverBody(), cube()};
+    bodies[1].v = Vec3(0.3, 0.1, -0.2);
+    return bodies;
+  };
+  std::vector<SolverBody> measured = sliding_cube(), plain = sliding_cube();
+  std::vector<SolverContact> cm = cube_on_ground(measured), cp = cube_on_ground(plain);
+  const std::vector<int> order = identity_order(cm.size());
+  for (int s = 0; s < 5; s++) {
+    const QuadSums qm = sweep(cm, order, measured, 1.0, nullptr, true);
+    const QuadSums qp = sweep(cp, order, plain, 1.0, nullptr, false);
+    EXPECT_GT(qm.n, 0.0);
+    EXPECT_GT(qm.wr2, 0.0);
+    EXPECT_EQ(qp.n, 0.0);
+    EXPECT_EQ(qp.wr2, 0.0);
+    for (std::size_t k = 0; k < cm.size(); k++) EXPECT_EQ((cm[k].r - cp[k].r).norm(), 0.0) << "sweep " << s;
+    EXPECT_EQ((measured[1].v - plain[1].v).norm(), 0.0);
+  }
+  for (int check : {1, 7}) {
+    std::vector<SolverBody> bodies = sliding_cube();
+    std::vector<SolverContact> contacts = cube_on_ground(bodies);
+    NlgsOptions opt;
+    opt.tol = 1e-8;
+    opt.check_every = check;
+    opt.order = SweepOrder::forward;
+    RankExchange serial;
+    const NlgsResult res = nlgs_solve(contacts, order, bodies, opt, serial, 4);
+    EXPECT_TRUE(res.converged);
+    EXPECT_EQ(res.sweeps % check, 0);
+    EXPECT_GT(res.residual, 0.0);
+    EXPECT_LT(res.residual, opt.tol);
+  }
+}

@@ -297,12 +297,14 @@ TEST_F(FixNSCDTest, EnergyAccountClosesAndDissipationNeverDecreases)
 
 TEST_F(FixNSCDTest, PouredPileComesToRestAndALidReachesItsStress)
 {
-  run(pile_input());
+  // 15 time units: the pour is chaotic, and at 10 an avalanche can still be under way (8e-4 M g d
+  // on 2 ranks after a rounding change of the slide solver; below 2e-6 at 15 with and without it)
+  run(pile_input("", 1500));
   // at rest: kinetic energy a tiny fraction of the potential energy released
   run("variable ke equal ke*atoms\nvariable m equal mass(all)");
   const double ke = lmp->input->variable->compute_equal("v_ke");
   const double mass = lmp->input->variable->compute_equal("v_m");
-  EXPECT_LT(ke, 5e-4 * mass * 1.0 * 1.0);    // of M g d, g = d = 1 (measured: 1.6e-4 after 10 s)
+  EXPECT_LT(ke, 5e-4 * mass * 1.0 * 1.0);    // of M g d, g = d = 1
   const auto s = state();
   ASSERT_EQ(s.size(), 200u);
   for (const auto &[tag, c] : s) {
