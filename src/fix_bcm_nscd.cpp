@@ -247,7 +247,7 @@ void FixBCMNSCD::setup(int)
 {
   body_frame.clear();    // the cells' shapes are read again at the start of every run
   bond_corners.clear();
-  separating.clear();    // the neighbor list has just been built
+  candidates_stale = true;    // the neighbor list has just been built
   walls->setup(groupbit);
   if (bond) {
     cells->check_face_neighbors();
@@ -586,7 +586,7 @@ double FixBCMNSCD::memory_usage()
   for (const auto &b : shapes) bytes += bcm::memory_bytes(b);
   for (const auto &kv : body_frame) bytes += bcm::memory_bytes(kv.second);
   bytes += double(bond_corners.size() * (sizeof(bcm::BondCorners) + 2 * sizeof(tagint) + 2 * sizeof(void *)));
-  bytes += double(separating.capacity() * sizeof(bcm::SeparatingFeature));
+  bytes += double(candidates.capacity() * sizeof(CandidatePair));
   bytes += double(contacts.capacity() * sizeof(bcm::SolverContact));
   bytes += double(point_info.capacity() * sizeof(PointInfo) + bond_info.capacity() * sizeof(BondInfo));
   return bytes + blocks.memory_bytes();

@@ -85,9 +85,16 @@ class FixBCMNSCD : public Fix {
   std::vector<bcm::Vec3> xm;                         // predicted configuration
   std::vector<bcm::Quat> qm;
   std::vector<bcm::ConvexBody> shapes;               // at the predicted configuration, on demand
-  // per entry of the neighbor list, the face or edge pair that separated the pair at the last
-  // step; valid until the list is rebuilt
-  std::vector<bcm::SeparatingFeature> separating;
+  // the cell pairs of the neighbor list that can come within the alert distance before it is
+  // rebuilt, in its order, each with the face or edge pair that separated it at the last step;
+  // made anew with the list
+  struct CandidatePair {
+    int a, b;    // a has the lower ID
+    bcm::SeparatingFeature separating;
+  };
+  std::vector<CandidatePair> candidates;
+  bool candidates_stale = true;    // set up again at the start of a run
+  void select_candidates();
   std::vector<char> shaped;
   std::unordered_map<tagint, bcm::ConvexBody> body_frame;    // per cell ID, built on first use
   struct TagPairHash {

@@ -119,6 +119,34 @@ void FixBCMNSCD::add_bond_points(const bcm::BondFace &face, int own, tagint othe
   }
 }
 
+// the pairs of the neighbor list whose bounding spheres are within the skin and twice the alert
+// distance: until the list is rebuilt no cell moves by half the skin, and the predicted
+// configuration is less than half a step's approach (below the alert distance) from the cells'
+// positions, so no other pair can come within the alert distance (doc/Howto_bcm.rst, "Contact
+// detection")
+void FixBCMNSCD::select_candidates()
+{
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  const double reach = 2.0 * settings.alert + neighbor->skin;
+  candidates.clear();
+  // cell-cell: each pair once, on the rank owning its lower-tag cell, which keeps its history
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) continue;
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(atom->mask[j] & groupbit) || atom->body[j] < 0 || tag[j] == tag[i]) continue;
+      if (j >= nlocal && tag[j] < tag[i]) continue;
+      const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
+      if ((xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + reach) continue;
+      candidates.push_back({a, b, bcm::SeparatingFeature()});
+    }
+  }
+  candidates_stale = false;
+}
+
 void FixBCMNSCD::detect()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
@@ -130,35 +158,18 @@ void FixBCMNSCD::detect()
   int npairs = 0;
   bcm::ContactManifold m;
   // the faces and edge pairs that separated pairs at the last step stand while the neighbor list
-  // does: its entries keep their places until it is rebuilt (Neighbor::ago is then 0; setup
-  // empties them at every run). doc/Howto_bcm.rst, "Contact detection"
-  bigint entries = 0;
-  for (int ii = 0; ii < list->inum; ii++) entries += list->numneigh[list->ilist[ii]];
-  const bool cached = neighbor->ago > 0 && bigint(separating.size()) == entries;
-  if (!cached) separating.assign(entries, bcm::SeparatingFeature());
-  bigint entry = 0;
-  // cell-cell: each pair once, on the rank owning its lower-tag cell, which keeps its history
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    if (!(atom->mask[i] & groupbit) || atom->body[i] < 0) {
-      entry += list->numneigh[i];
-      continue;
-    }
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      bcm::SeparatingFeature &last = separating[entry++];
-      const int j = jlist[jj] & NEIGHMASK;
-      if (!(atom->mask[j] & groupbit) || atom->body[j] < 0 || tag[j] == tag[i]) continue;
-      if (j >= nlocal && tag[j] < tag[i]) continue;
-      const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
-      if ((xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + alert) continue;
-      if (bonded(a, tag[b])) continue;    // an intact bond carries this face
-      // exact: a feature that still separates the pair is one the full test would find
-      if (cached && bcm::still_separated(shape(a), shape(b), last, alert)) continue;
-      if (!bcm::collide(shape(a), shape(b), alert, m, &last)) continue;
-      npairs++;
-      add_contacts(a, b, m, a, tag[b], mu_of(type[a], type[b]));
-    }
+  // does (Neighbor::ago is 0 when it has just been rebuilt)
+  const bool cached = neighbor->ago > 0 && !candidates_stale;
+  if (!cached) select_candidates();
+  for (auto &pair : candidates) {
+    const int a = pair.a, b = pair.b;
+    if ((xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + alert) continue;
+    if (bonded(a, tag[b])) continue;    // an intact bond carries this face
+    // exact: a feature that still separates the pair is one the full test would find
+    if (cached && bcm::still_separated(shape(a), shape(b), pair.separating, alert)) continue;
+    if (!bcm::collide(shape(a), shape(b), alert, m, &pair.separating)) continue;
+    npairs++;
+    add_contacts(a, b, m, a, tag[b], mu_of(type[a], type[b]));
   }
 
   // cell-wall

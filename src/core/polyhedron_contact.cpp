@@ -11,13 +11,19 @@ namespace {
 
 constexpr double BIG = std::numeric_limits<double>::max();
 
-// separation of b from face f of a: min over b's vertices of the signed distance to f's plane
-double face_separation(const ConvexBody &a, int f, const ConvexBody &b)
+// separation of b from face f of a: min over b's vertices of the signed distance to f's plane;
+// or, as soon as it is known to be below `floor`, a value below it (the callers only compare
+// it with a floor: the largest so far, or the alert distance)
+double face_separation(const ConvexBody &a, int f, const ConvexBody &b, double floor = -BIG)
 {
   double s = BIG;
   const Vec3 &n = a.normal[f];
-  for (const Vec3 &v : b.vertices) s = std::min(s, n.dot(v));
-  return s - a.offset[f];
+  const double offset = a.offset[f];
+  for (const Vec3 &v : b.vertices) {
+    s = std::min(s, n.dot(v));
+    if (s - offset < floor) break;
+  }
+  return s - offset;
 }
 
 struct FaceQuery {
@@ -29,7 +35,7 @@ FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert)
 {
   FaceQuery q;
   for (int f = 0; f < int(a.faces.size()); ++f) {
-    const double s = face_separation(a, f, b);
+    const double s = face_separation(a, f, b, q.sep);
     if (s > q.sep) q.sep = s, q.face = f;
     if (s > alert) break;    // a separating axis: no contact
   }
@@ -178,8 +184,8 @@ bool still_separated(const ConvexBody &a, const ConvexBody &b, const SeparatingF
   Vec3 axis;
   double s;
   switch (f.kind) {
-    case SeparatingFeature::FACE_A: return face_separation(a, f.i, b) > alert;
-    case SeparatingFeature::FACE_B: return face_separation(b, f.i, a) > alert;
+    case SeparatingFeature::FACE_A: return face_separation(a, f.i, b, alert) > alert;
+    case SeparatingFeature::FACE_B: return face_separation(b, f.i, a, alert) > alert;
     case SeparatingFeature::EDGES: return edge_pair(a, f.i, b, f.j, axis, s) && s > alert;
     default: return false;
   }

@@ -309,3 +309,38 @@ TEST(ConvexBody, DepthInIsTheDepthInsideAndALowerBoundOfTheDistanceOutside)
   // beside an edge: 0.2 from both face planes, 0.2 sqrt(2) from the cube
   EXPECT_NEAR(depth_in(cube, Vec3(0.7, 0.7, 0)), 0.2, 1e-15);
 }
+
+TEST(PolyhedronContact, TheReferenceFaceIsTheBestFaceOfAFullSearch)
+{
+  // random hulls in contact: a face contact's normal is that of the face (the first of the
+  // largest) that a search over every face and every vertex of the other cell finds; the
+  // search inside collide leaves a face as soon as it can no longer be the answer
+  Rng rng(8);
+  auto best = [](const ConvexBody &a, const ConvexBody &b) {
+    int face = -1;
+    double sep = -1e300;
+    for (int f = 0; f < int(a.normal.size()); ++f) {
+      double s = 1e300;
+      for (const Vec3 &v : b.vertices) s = std::min(s, a.normal[f].dot(v));
+      if (s - a.offset[f] > sep) sep = s - a.offset[f], face = f;
+    }
+    return face;
+  };
+  int faces = 0;
+  for (int t = 0; t < 3000; ++t) {
+    std::vector<Vec3> pa, pb;
+    for (int k = 0; k < 14; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
+    const ConvexBody a = place(convex_hull(pa), random_rotation(rng), Vec3::Zero());
+    const ConvexBody b = place(convex_hull(pb), random_rotation(rng), uniform(rng, 0.5, 1.0) * unit_vector(rng));
+    ContactManifold m;
+    if (!collide(a, b, 0.02, m)) continue;
+    if (m.kind == ContactManifold::FACE_A) {
+      EXPECT_EQ((m.normal - a.normal[best(a, b)]).norm(), 0.0) << "trial " << t;
+      faces++;
+    } else if (m.kind == ContactManifold::FACE_B) {
+      EXPECT_EQ((m.normal + b.normal[best(b, a)]).norm(), 0.0) << "trial " << t;
+      faces++;
+    }
+  }
+  EXPECT_GT(faces, 1000);
+}

@@ -5,6 +5,7 @@
 #include "atom_vec_body.h"
 #include "body_bcm_cell.h"
 #include "input.h"
+#include "neighbor.h"
 #include "lammps.h"
 #include "modify.h"
 #include "fix.h"
@@ -236,6 +237,21 @@ TEST_F(FixNSCDTest, StackOfFiveCubesStaysAtRest)
   }
   EXPECT_NEAR(vec(10), 5.0, 1e-4);    // floor carries all five
   EXPECT_EQ(vec(4), 0.0);
+}
+
+// the pairs that can touch before the neighbour list is rebuilt are all kept: a cube falls onto
+// another from beyond their bounding spheres' reach, under a skin so large that the list is not
+// rebuilt before they touch (a drop of 1.1 against half the skin, 1.5)
+TEST_F(FixNSCDTest, ACubeFallingOntoAnotherWithinTheSkinIsCaught)
+{
+  cubes({{0.0, 0.0, 0.5}, {0.0, 0.0, 2.6}}, "wall zlo fixed 0.0 tol 1e-8",
+        "neighbor 3.0 bin\nneigh_modify every 1 delay 0 check yes\nfix g all gravity 1.0 vector 0 0 -1");
+  run("timestep 0.01\nrun 400 post no");
+  EXPECT_EQ(lmp->neighbor->lastcall, 0);    // built once, at the setup
+  const auto s = state();
+  EXPECT_NEAR(s.at(2).x[2], 1.5, 1e-6);
+  EXPECT_LT(std::fabs(s.at(2).v[2]), 1e-6);
+  EXPECT_NEAR(s.at(1).x[2], 0.5, 1e-6);
 }
 
 TEST_F(FixNSCDTest, PlasticImpactDoesNotBounce)
