@@ -95,6 +95,8 @@ class FixBCMNSCD : public Fix {
   std::vector<CandidatePair> candidates;
   bool candidates_stale = true;    // set up again at the start of a run
   void select_candidates();
+  // the bounding spheres of cells a and b are more than `margin` apart
+  bool spheres_apart(int a, int b, double margin) const;
   std::vector<char> shaped;
   std::unordered_map<tagint, bcm::ConvexBody> body_frame;    // per cell ID, built on first use
   struct TagPairHash {

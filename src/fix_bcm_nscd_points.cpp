@@ -119,6 +119,11 @@ void FixBCMNSCD::add_bond_points(const bcm::BondFace &face, int own, tagint othe
   }
 }
 
+bool FixBCMNSCD::spheres_apart(int a, int b, double margin) const
+{
+  return (xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + margin;
+}
+
 // the pairs of the neighbor list whose bounding spheres are within the skin and twice the alert
 // distance: until the list is rebuilt no cell moves by half the skin, and the predicted
 // configuration is less than half a step's approach (below the alert distance) from the cells'
@@ -140,7 +145,7 @@ void FixBCMNSCD::select_candidates()
       if (!(atom->mask[j] & groupbit) || atom->body[j] < 0 || tag[j] == tag[i]) continue;
       if (j >= nlocal && tag[j] < tag[i]) continue;
       const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
-      if ((xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + reach) continue;
+      if (spheres_apart(a, b, reach)) continue;
       candidates.push_back({a, b, bcm::SeparatingFeature()});
     }
   }
@@ -163,7 +168,7 @@ void FixBCMNSCD::detect()
   if (!cached) select_candidates();
   for (auto &pair : candidates) {
     const int a = pair.a, b = pair.b;
-    if ((xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + alert) continue;
+    if (spheres_apart(a, b, alert)) continue;
     if (bonded(a, tag[b])) continue;    // an intact bond carries this face
     // exact: a feature that still separates the pair is one the full test would find
     if (cached && bcm::still_separated(shape(a), shape(b), pair.separating, alert)) continue;

@@ -204,7 +204,7 @@ QuadSums ContactGroups::sweep(std::vector<SolverContact> &points, const std::vec
     }
     for (int i = 0; i < m; i++) {
       const SolverContact &c = points[g.points[i]];
-      if (measured) add_point_update(q, c, r0[i]);
+      if (qp) add_point_update(*qp, c, r0[i]);
       apply_point_impulse(c, c.r - r0[i], bodies, blocks);
     }
   }

@@ -253,7 +253,6 @@ TEST(NlgsSolver, RandomOrderOfCellsCarriesAStack)
   }
 }
 
-
 // the Quad sums are only summed on the sweeps the convergence test reads: a sweep that is not
 // measured moves exactly the same impulses and returns no sums, and the solver still stops on
 // a checked sweep with the residual of that sweep

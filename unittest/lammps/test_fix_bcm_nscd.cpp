@@ -313,8 +313,8 @@ TEST_F(FixNSCDTest, EnergyAccountClosesAndDissipationNeverDecreases)
 
 TEST_F(FixNSCDTest, PouredPileComesToRestAndALidReachesItsStress)
 {
-  // 15 time units: the pour is chaotic, and at 10 an avalanche can still be under way (8e-4 M g d
-  // on 2 ranks after a rounding change of the slide solver; below 2e-6 at 15 with and without it)
+  // 15 time units: the pour is chaotic, and at 10 an avalanche can still be under way on some
+  // trajectories (up to 8e-4 M g d seen on 2 ranks); at 15 the pile is at rest
   run(pile_input("", 1500));
   // at rest: kinetic energy a tiny fraction of the potential energy released
   run("variable ke equal ke*atoms\nvariable m equal mass(all)");
