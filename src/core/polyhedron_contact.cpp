@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -82,33 +83,77 @@ bool edge_pair(const ConvexBody &a, int i, const ConvexBody &b, int j, Vec3 &axi
   return arcs_cross(cba, dba, adc, bdc) && edge_axis(a, i, b, j, axis, sep);
 }
 
+// index of the lowest set bit of w != 0
+inline int lowest_bit(std::uint64_t w)
+{
+#if defined(__GNUC__)
+  return __builtin_ctzll(w);
+#else
+  int k = 0;
+  while (!(w & 1)) w >>= 1, ++k;
+  return k;
+#endif
+}
+
 // the edge pairs whose arcs cross: the only edge axes that can be the axis of least
-// penetration. The four products of the Gauss-map test involve a face normal of one cell and
-// an arc of the other, and a cell has fewer faces than edges: the products of a's normals with
-// b's arcs are taken once, those of b's normals with a's arc once per edge of a, and each pair
-// reads its four (the same numbers as edge_pair's, so the same pairs pass); only the pairs
-// that pass are measured.
+// penetration. The Gauss-map test of a pair reads the signs of four products, each of a face
+// normal of one cell with an arc of the other (the same numbers as edge_pair's, so the same
+// pairs pass). Their signs are kept as bit masks over b's edges: those of a's normals with b's
+// arcs once per pair, those of b's normals with an arc of a once per edge of a, spread to b's
+// edges through the masks of the edges that run along each face. A word of 64 edges of b is then
+// tested at once, and only the pairs that pass are measured, in the order of the pair loop.
 EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
 {
+  using Word = std::uint64_t;
   EdgeQuery q;
   const int nb = int(b.edges.size()), nfa = int(a.normal.size()), nfb = int(b.normal.size());
-  thread_local std::vector<double> a_on_arcb, b_on_arca;    // [face of a][edge of b]; [face of b]
-  thread_local std::vector<int> b_fa, b_fb;
-  a_on_arcb.resize(std::size_t(nfa) * nb), b_on_arca.resize(nfb), b_fa.resize(nb), b_fb.resize(nb);
-  for (int j = 0; j < nb; ++j) b_fa[j] = b.edges[j].fa, b_fb[j] = b.edges[j].fb;
+  const int nw = (nb + 63) / 64;
+  // per face of a: the edges j of b with a.normal . b.arc_j > 0, < 0; per face f of b: the
+  // edges of b whose first face is f, whose second is f; per edge of a: the edges j of b with
+  // b's first (second) face's normal . a's arc < 0 (pos) or > 0 (neg), i.e. cba (dba) > 0, < 0
+  thread_local std::vector<Word> a_pos, a_neg, b_first, b_second, c_pos, c_neg, d_pos, d_neg;
+  a_pos.assign(std::size_t(nfa) * nw, 0), a_neg.assign(std::size_t(nfa) * nw, 0);
+  b_first.assign(std::size_t(nfb) * nw, 0), b_second.assign(std::size_t(nfb) * nw, 0);
+  c_pos.resize(nw), c_neg.resize(nw), d_pos.resize(nw), d_neg.resize(nw);
+  for (int j = 0; j < nb; ++j) {
+    const Word bit = Word(1) << (j % 64);
+    b_first[std::size_t(b.edges[j].fa) * nw + j / 64] |= bit;
+    b_second[std::size_t(b.edges[j].fb) * nw + j / 64] |= bit;
+  }
   for (int g = 0; g < nfa; ++g)
-    for (int j = 0; j < nb; ++j) a_on_arcb[std::size_t(g) * nb + j] = a.normal[g].dot(b.edges[j].arc);
+    for (int j = 0; j < nb; ++j) {
+      const double d = a.normal[g].dot(b.edges[j].arc);
+      const Word bit = Word(1) << (j % 64);
+      a_pos[std::size_t(g) * nw + j / 64] |= (d > 0.0) ? bit : 0;
+      a_neg[std::size_t(g) * nw + j / 64] |= (d < 0.0) ? bit : 0;
+    }
   Vec3 axis;
   double s;
   for (int i = 0; i < int(a.edges.size()); ++i) {
     const auto &ea = a.edges[i];
-    for (int f = 0; f < nfb; ++f) b_on_arca[f] = b.normal[f].dot(ea.arc);
-    const double *adc = &a_on_arcb[std::size_t(ea.fa) * nb], *bdc = &a_on_arcb[std::size_t(ea.fb) * nb];
-    for (int j = 0; j < nb; ++j) {
-      if (!arcs_cross(-b_on_arca[b_fa[j]], -b_on_arca[b_fb[j]], adc[j], bdc[j])) continue;
-      if (!edge_axis(a, i, b, j, axis, s)) continue;
-      if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
-      if (s > alert) return q;
+    std::fill(c_pos.begin(), c_pos.end(), 0), std::fill(c_neg.begin(), c_neg.end(), 0);
+    std::fill(d_pos.begin(), d_pos.end(), 0), std::fill(d_neg.begin(), d_neg.end(), 0);
+    for (int f = 0; f < nfb; ++f) {
+      const double u = b.normal[f].dot(ea.arc);    // cba or dba = -u, for the edges along f
+      const Word below = -Word(u < 0.0), above = -Word(u > 0.0);
+      const Word *first = &b_first[std::size_t(f) * nw], *second = &b_second[std::size_t(f) * nw];
+      for (int w = 0; w < nw; ++w) {
+        c_pos[w] |= first[w] & below, c_neg[w] |= first[w] & above;
+        d_pos[w] |= second[w] & below, d_neg[w] |= second[w] & above;
+      }
+    }
+    const Word *adc_pos = &a_pos[std::size_t(ea.fa) * nw], *adc_neg = &a_neg[std::size_t(ea.fa) * nw];
+    const Word *bdc_pos = &a_pos[std::size_t(ea.fb) * nw], *bdc_neg = &a_neg[std::size_t(ea.fb) * nw];
+    for (int w = 0; w < nw; ++w) {
+      // cba dba < 0, adc bdc < 0 and cba bdc > 0 (arcs_cross)
+      Word pass = ((c_pos[w] & d_neg[w]) | (c_neg[w] & d_pos[w])) &
+          ((adc_pos[w] & bdc_neg[w]) | (adc_neg[w] & bdc_pos[w])) & ((c_pos[w] & bdc_pos[w]) | (c_neg[w] & bdc_neg[w]));
+      for (; pass; pass &= pass - 1) {
+        const int j = 64 * w + lowest_bit(pass);
+        if (!edge_axis(a, i, b, j, axis, s)) continue;
+        if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
+        if (s > alert) return q;
+      }
     }
   }
   return q;
