@@ -2,6 +2,7 @@
 #include "core/body_blocks.h"
 
 #include "core/delassus.h"
+#include "core/spd_inverse.h"
 #include "core/union_find.h"
 
 #include <numeric>
@@ -96,8 +97,8 @@ void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vect
       for (int s = 0; s < 2; s++)
         for (int t = 0; t < 2; t++) K.block<6, 6>(row[s], row[t]) += h[s] * stiff * h[t].transpose();
     }
-    Eigen::LLT<Eigen::MatrixXd> llt(K);
-    bl.Kinv = llt.solve(Eigen::MatrixXd::Identity(n, n));
+    // K = M + a sum of positive semidefinite terms, M > 0: positive definite
+    if (!spd_inverse(K, bl.Kinv)) bl.Kinv = K.inverse();
   }
 }
 

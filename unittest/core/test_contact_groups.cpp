@@ -112,7 +112,12 @@ TEST(ContactGroups, GroupedSolveCarriesTheWeightInFewerSweeps)
     return std::make_tuple(ground, upper, res.sweeps, bodies[3].v.x());
   };
   const auto [ground0, upper0, sweeps0, slide0] = run(0, 1e-6);
-  const auto [ground1, upper1, sweeps1, slide1] = run(20, 1e-6);
+  const auto sweeps1 = std::get<2>(run(20, 1e-6));
+  // the physics on a tighter solve: the stopping test bounds a sweep's change, not the distance
+  // to the solution, which at tol 1e-6 is a few times 1e-6 when the sweeps slow down (the
+  // resultants below then depend on the last bits of K^-1); it falls with the tolerance
+  const auto [ground1, upper1, tight_sweeps, slide1] = run(20, 1e-8);
+  (void)tight_sweeps;
   // momentum: the ground stops both grains' fall (mass 6), the lower grain the upper one's (4)
   EXPECT_NEAR(ground1.z(), 6.0 * g * h, 1e-6 * 6.0 * g * h);
   EXPECT_NEAR(upper1.z(), 4.0 * g * h, 1e-6 * 4.0 * g * h);
