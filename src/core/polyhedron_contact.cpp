@@ -98,53 +98,54 @@ inline int lowest_bit(std::uint64_t w)
 // the edge pairs whose arcs cross: the only edge axes that can be the axis of least
 // penetration. The Gauss-map test of a pair reads the signs of four products, each of a face
 // normal of one cell with an arc of the other (the same numbers as edge_pair's, so the same
-// pairs pass). Their signs are kept as bit masks over b's edges: those of a's normals with b's
-// arcs once per pair, those of b's normals with an arc of a once per edge of a, spread to b's
-// edges through the masks of the edges that run along each face. A word of 64 edges of b is then
-// tested at once, and only the pairs that pass are measured, in the order of the pair loop.
-EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
+// pairs pass). Their signs are kept as bit masks over b's edges, NW words of 64: those of a's
+// normals with b's arcs once per pair, those of b's normals with an arc of a once per edge of
+// a, spread to b's edges through the masks of the edges that run along each face. A word of
+// edges of b is then tested at once, and only the pairs that pass are measured, in the order
+// of the pair loop. NW is a constant so that an edge's masks stay in registers.
+template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexBody &b, double alert)
 {
   using Word = std::uint64_t;
   EdgeQuery q;
   const int nb = int(b.edges.size()), nfa = int(a.normal.size()), nfb = int(b.normal.size());
-  const int nw = (nb + 63) / 64;
-  // per face of a: the edges j of b with a.normal . b.arc_j > 0, < 0; per face f of b: the
-  // edges of b whose first face is f, whose second is f; per edge of a: the edges j of b with
-  // b's first (second) face's normal . a's arc < 0 (pos) or > 0 (neg), i.e. cba (dba) > 0, < 0
-  thread_local std::vector<Word> a_pos, a_neg, b_first, b_second, c_pos, c_neg, d_pos, d_neg;
-  a_pos.assign(std::size_t(nfa) * nw, 0), a_neg.assign(std::size_t(nfa) * nw, 0);
-  b_first.assign(std::size_t(nfb) * nw, 0), b_second.assign(std::size_t(nfb) * nw, 0);
-  c_pos.resize(nw), c_neg.resize(nw), d_pos.resize(nw), d_neg.resize(nw);
+  // per face of a: the edges j of b with a.normal . b.arc_j > 0 (pos), < 0 (neg); per face f of
+  // b: the edges of b whose first face is f, whose second is f
+  thread_local std::vector<Word> store;
+  store.assign(std::size_t(2 * (nfa + nfb)) * NW, 0);
+  Word *a_pos = store.data(), *a_neg = a_pos + nfa * NW, *b_first = a_neg + nfa * NW, *b_second = b_first + nfb * NW;
   for (int j = 0; j < nb; ++j) {
     const Word bit = Word(1) << (j % 64);
-    b_first[std::size_t(b.edges[j].fa) * nw + j / 64] |= bit;
-    b_second[std::size_t(b.edges[j].fb) * nw + j / 64] |= bit;
+    b_first[b.edges[j].fa * NW + j / 64] |= bit;
+    b_second[b.edges[j].fb * NW + j / 64] |= bit;
   }
-  for (int g = 0; g < nfa; ++g)
+  for (int g = 0; g < nfa; ++g) {
+    const Vec3 n = a.normal[g];
+    Word *pos = a_pos + g * NW, *neg = a_neg + g * NW;
     for (int j = 0; j < nb; ++j) {
-      const double d = a.normal[g].dot(b.edges[j].arc);
-      const Word bit = Word(1) << (j % 64);
-      a_pos[std::size_t(g) * nw + j / 64] |= (d > 0.0) ? bit : 0;
-      a_neg[std::size_t(g) * nw + j / 64] |= (d < 0.0) ? bit : 0;
+      const double d = n.dot(b.edges[j].arc);
+      pos[j / 64] |= Word(d > 0.0) << (j % 64);
+      neg[j / 64] |= Word(d < 0.0) << (j % 64);
     }
+  }
   Vec3 axis;
   double s;
   for (int i = 0; i < int(a.edges.size()); ++i) {
     const auto &ea = a.edges[i];
-    std::fill(c_pos.begin(), c_pos.end(), 0), std::fill(c_neg.begin(), c_neg.end(), 0);
-    std::fill(d_pos.begin(), d_pos.end(), 0), std::fill(d_neg.begin(), d_neg.end(), 0);
+    // the edges j of b with b's first (second) face's normal . a's arc < 0 (pos) or > 0 (neg),
+    // i.e. cba (dba) > 0, < 0
+    Word c_pos[NW] = {}, c_neg[NW] = {}, d_pos[NW] = {}, d_neg[NW] = {};
     for (int f = 0; f < nfb; ++f) {
       const double u = b.normal[f].dot(ea.arc);    // cba or dba = -u, for the edges along f
       const Word below = -Word(u < 0.0), above = -Word(u > 0.0);
-      const Word *first = &b_first[std::size_t(f) * nw], *second = &b_second[std::size_t(f) * nw];
-      for (int w = 0; w < nw; ++w) {
+      const Word *first = b_first + f * NW, *second = b_second + f * NW;
+      for (int w = 0; w < NW; ++w) {
         c_pos[w] |= first[w] & below, c_neg[w] |= first[w] & above;
         d_pos[w] |= second[w] & below, d_neg[w] |= second[w] & above;
       }
     }
-    const Word *adc_pos = &a_pos[std::size_t(ea.fa) * nw], *adc_neg = &a_neg[std::size_t(ea.fa) * nw];
-    const Word *bdc_pos = &a_pos[std::size_t(ea.fb) * nw], *bdc_neg = &a_neg[std::size_t(ea.fb) * nw];
-    for (int w = 0; w < nw; ++w) {
+    const Word *adc_pos = a_pos + ea.fa * NW, *adc_neg = a_neg + ea.fa * NW;
+    const Word *bdc_pos = a_pos + ea.fb * NW, *bdc_neg = a_neg + ea.fb * NW;
+    for (int w = 0; w < NW; ++w) {
       // cba dba < 0, adc bdc < 0 and cba bdc > 0 (arcs_cross)
       Word pass = ((c_pos[w] & d_neg[w]) | (c_neg[w] & d_pos[w])) &
           ((adc_pos[w] & bdc_neg[w]) | (adc_neg[w] & bdc_pos[w])) & ((c_pos[w] & bdc_pos[w]) | (c_neg[w] & bdc_neg[w]));
@@ -159,7 +160,25 @@ EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
   return q;
 }
 
-// closest points of two segments p1 + s d1 and p2 + t d2, s, t in [0, 1]
+EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
+{
+  const std::size_t nb = b.edges.size();
+  if (nb <= 64) return best_edges_masked<1>(a, b, alert);
+  if (nb <= 128) return best_edges_masked<2>(a, b, alert);
+  if (nb <= 256) return best_edges_masked<4>(a, b, alert);
+  // a cell of more than 256 edges: pair by pair, the same test
+  EdgeQuery q;
+  Vec3 axis;
+  double s;
+  for (int i = 0; i < int(a.edges.size()); ++i)
+    for (int j = 0; j < int(nb); ++j) {
+      if (!edge_pair(a, i, b, j, axis, s)) continue;
+      if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
+      if (s > alert) return q;
+    }
+  return q;
+}
+
 void closest_points(const Vec3 &p1, const Vec3 &d1, const Vec3 &p2, const Vec3 &d2, Vec3 &c1, Vec3 &c2)
 {
   const Vec3 r = p1 - p2;

@@ -172,15 +172,25 @@ TEST(PolyhedronContact, PlaneTakesTheLowestFaceAsFourPoints)
   EXPECT_FALSE(plane_contact(Vec3::UnitZ(), 0.0, b, 1e-4, m));
 }
 
-TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxis)
+namespace {
+
+// the largest separation over face normals and *all* edge-pair axes is the signed distance
+// (or minus the penetration depth) of two convex bodies; the pruned search must find it too.
+// Random hulls of n points each, `trials` placements; returns how many interpenetrated. `flat`:
+// lens-shaped hulls (a quarter as thick as wide, b turned at random), whose rims meet edge on
+// edge.
+int check_pruned_search(int n, int trials, unsigned seed, bool flat = false)
 {
-  // the largest separation over face normals and *all* edge-pair axes is the signed distance
-  // (or minus the penetration depth) of two convex bodies; the pruned search must find it too
-  Rng rng(8);
+  Rng rng(seed);
   int deep = 0;
-  for (int t = 0; t < 3000; ++t) {
+  for (int t = 0; t < trials; ++t) {
     std::vector<Vec3> pa, pb;
-    for (int k = 0; k < 12; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
+    for (int k = 0; k < n; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
+    if (flat) {
+      const Quat q = random_rotation(rng);
+      for (Vec3 &v : pa) v.z() *= 0.25;
+      for (Vec3 &v : pb) v.z() *= 0.25, v = q * v;
+    }
     const Polyhedron ha = convex_hull(pa);
     const ConvexBody a = convex_body(ha, mass_properties(ha).centroid);
     const Vec3 xb = uniform(rng, 0.3, 1.1) * unit_vector(rng);
@@ -205,7 +215,7 @@ TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxis)
       }
     ContactManifold m;
     if (!collide(a, b, 0.5, m)) {
-      EXPECT_GT(best, 0.0) << "trial " << t;
+      EXPECT_GT(best, 0.0) << n << " points, trial " << t;
       continue;
     }
     double gmin = 1e9;
@@ -214,10 +224,35 @@ TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxis)
     // the contact's deepest gap is never more than the separation (a contact must not start
     // late) and, interpenetrating, it is the penetration depth, within the face bias (1e-4 of
     // the size plus 5%)
-    EXPECT_LE(gmin, best + 1e-12) << "trial " << t;
-    if (best < 0.0) EXPECT_NEAR(gmin, best, 1e-3 + 0.06 * std::fabs(best)) << "trial " << t;
+    EXPECT_LE(gmin, best + 1e-12) << n << " points, trial " << t;
+    if (best < 0.0) EXPECT_NEAR(gmin, best, 1e-3 + 0.06 * std::fabs(best)) << n << " points, trial " << t;
   }
-  EXPECT_GT(deep, 100);
+  return deep;
+}
+
+}    // namespace
+
+TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxis)
+{
+  EXPECT_GT(check_pruned_search(12, 3000, 8), 100);
+}
+
+TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxisOfCellsOfManyEdges)
+{
+  // the edge masks span one word of 64 edges of the other cell, two, four, or (beyond 256
+  // edges) the pairs are tested one by one: hulls of 40, 80 and 100 points have about 114,
+  // 234 and 294 edges
+  for (int n : {40, 80, 100}) {
+    const Polyhedron h = [&] {
+      Rng rng(1);
+      std::vector<Vec3> p;
+      for (int k = 0; k < n; ++k) p.push_back(unit_vector(rng));
+      return convex_hull(p);
+    }();
+    const int nedges = int(convex_body(h, Vec3::Zero()).edges.size());
+    EXPECT_GT(nedges, n == 40 ? 64 : n == 80 ? 128 : 256) << n;
+    EXPECT_GT(check_pruned_search(n, n == 40 ? 150 : 40, 9, true), n == 40 ? 8 : 2) << n;
+  }
 }
 
 TEST(PolyhedronContact, ALastSeparatingFeatureRejectsOnlyWhatTheFullTestRejects)
