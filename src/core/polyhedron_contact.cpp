@@ -120,11 +120,17 @@ template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexB
   }
   for (int g = 0; g < nfa; ++g) {
     const Vec3 n = a.normal[g];
-    Word *pos = a_pos + g * NW, *neg = a_neg + g * NW;
-    for (int j = 0; j < nb; ++j) {
-      const double d = n.dot(b.edges[j].arc);
-      pos[j / 64] |= Word(d > 0.0) << (j % 64);
-      neg[j / 64] |= Word(d < 0.0) << (j % 64);
+    for (int w = 0; w < NW; ++w) {
+      // word w's edges, k its bit: the masks built in registers
+      const ConvexBody::Edge *e = b.edges.data() + 64 * w;
+      const int nk = std::min(64, nb - 64 * w);
+      Word pos = 0, neg = 0;
+      for (int k = 0; k < nk; ++k) {
+        const double d = n.dot(e[k].arc);
+        pos |= Word(d > 0.0) << k;
+        neg |= Word(d < 0.0) << k;
+      }
+      a_pos[g * NW + w] = pos, a_neg[g * NW + w] = neg;
     }
   }
   Vec3 axis;
