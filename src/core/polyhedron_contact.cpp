@@ -185,6 +185,7 @@ EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
   return q;
 }
 
+// closest points of two segments p1 + s d1 and p2 + t d2, s, t in [0, 1]
 void closest_points(const Vec3 &p1, const Vec3 &d1, const Vec3 &p2, const Vec3 &d2, Vec3 &c1, Vec3 &c2)
 {
   const Vec3 r = p1 - p2;
