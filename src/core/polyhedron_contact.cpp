@@ -120,7 +120,8 @@ template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexB
   }
   for (int g = 0; g < nfa; ++g) {
     const Vec3 n = a.normal[g];
-    for (int w = 0; w < NW; ++w) {
+    // the words past b's last edge stay zero
+    for (int w = 0; w < NW && 64 * w < nb; ++w) {
       // word w's edges, k its bit: the masks built in registers
       const ConvexBody::Edge *e = b.edges.data() + 64 * w;
       const int nk = std::min(64, nb - 64 * w);

@@ -33,7 +33,7 @@ TEST(SpdInverse, InvertsBlocksOfEverySize)
   }
 }
 
-TEST(SpdInverse, DiagonalAndKnownInverse)
+TEST(SpdInverse, KnownTwoByTwoInverse)
 {
   Eigen::MatrixXd K(2, 2), inv;
   K << 4.0, 2.0, 2.0, 3.0;    // det 8: inverse (3 -2; -2 4) / 8
