@@ -246,6 +246,7 @@ void FixBCMNSCD::init_list(int, NeighList *ptr)
 void FixBCMNSCD::setup(int)
 {
   body_frame.clear();    // the cells' shapes are read again at the start of every run
+  placed_from.clear();
   bond_corners.clear();
   candidates_stale = true;    // the neighbor list has just been built
   walls->setup(groupbit);
@@ -309,6 +310,7 @@ void FixBCMNSCD::setup_bodies()
   xm.assign(nall, Vec3::Zero());
   qm.assign(nall, Quat::Identity());
   shapes.resize(nall);
+  placed_from.resize(nall);
   shaped.assign(nall, 0);
   exchange->attach(&bodies, &inv_mass0, &inv_inertia0);
 
@@ -581,7 +583,7 @@ double FixBCMNSCD::memory_usage()
   double bytes = double(bodies.capacity() * sizeof(bcm::SolverBody));
   bytes += double((inv_mass0.capacity() + inv_inertia0.capacity()) * sizeof(bcm::Mat3));
   bytes += double((xm.capacity() + v_start.capacity() + w_start.capacity()) * sizeof(bcm::Vec3));
-  bytes += double(qm.capacity() * sizeof(bcm::Quat) + shaped.capacity());
+  bytes += double(qm.capacity() * sizeof(bcm::Quat) + shaped.capacity() + placed_from.capacity() * sizeof(PlacedFrom));
   bytes += double((shapes.capacity() - shapes.size()) * sizeof(bcm::ConvexBody));
   for (const auto &b : shapes) bytes += bcm::memory_bytes(b);
   for (const auto &kv : body_frame) bytes += bcm::memory_bytes(kv.second);

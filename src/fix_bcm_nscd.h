@@ -99,6 +99,13 @@ class FixBCMNSCD : public Fix {
   bool spheres_apart(int a, int b, double margin) const;
   std::vector<char> shaped;
   std::unordered_map<tagint, bcm::ConvexBody> body_frame;    // per cell ID, built on first use
+  // per slot of shapes: the cell placed there last and its body frame (an element of
+  // body_frame, which does not move): the same cell again is moved, not copied
+  struct PlacedFrom {
+    tagint tag = 0;
+    const bcm::ConvexBody *body = nullptr;
+  };
+  std::vector<PlacedFrom> placed_from;
   struct TagPairHash {
     std::size_t operator()(const std::pair<tagint, tagint> &p) const noexcept
     {

@@ -36,11 +36,18 @@ constexpr double BOND_DRIFT_GAIN = 0.2;    // fraction of an opened bond face cl
 const bcm::ConvexBody &FixBCMNSCD::shape(int i)
 {
   if (!shaped[i]) {
-    // a cell's shape never changes: its faces and edges are built once, in its body frame
-    auto it = body_frame.find(atom->tag[i]);
-    if (it == body_frame.end())
-      it = body_frame.emplace(atom->tag[i], bcm::convex_body(cells->body_shape(atom->body[i]), Vec3::Zero())).first;
-    bcm::place(it->second, qm[i].normalized().toRotationMatrix(), xm[i], shapes[i]);
+    const Mat3 R = qm[i].normalized().toRotationMatrix();
+    PlacedFrom &from = placed_from[i];
+    if (from.tag == atom->tag[i]) {
+      bcm::move_placed(*from.body, R, xm[i], shapes[i]);
+    } else {
+      // a cell's shape never changes: its faces and edges are built once, in its body frame
+      auto it = body_frame.find(atom->tag[i]);
+      if (it == body_frame.end())
+        it = body_frame.emplace(atom->tag[i], bcm::convex_body(cells->body_shape(atom->body[i]), Vec3::Zero())).first;
+      bcm::place(it->second, R, xm[i], shapes[i]);
+      from = {atom->tag[i], &it->second};
+    }
     shaped[i] = 1;
   }
   return shapes[i];
@@ -121,7 +128,8 @@ void FixBCMNSCD::add_bond_points(const bcm::BondFace &face, int own, tagint othe
 
 bool FixBCMNSCD::spheres_apart(int a, int b, double margin) const
 {
-  return (xm[b] - xm[a]).norm() > atom->radius[a] + atom->radius[b] + margin;
+  const double reach = atom->radius[a] + atom->radius[b] + margin;
+  return (xm[b] - xm[a]).squaredNorm() > reach * reach;
 }
 
 // the pairs of the neighbor list whose bounding spheres are within the skin and twice the alert

@@ -43,19 +43,25 @@ ConvexBody convex_body(const Polyhedron &p, const Vec3 &center)
 
 void place(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out)
 {
-  const std::size_t nv = body.vertices.size(), nf = body.faces.size(), ne = body.edges.size();
-  out.vertices.resize(nv);
-  for (std::size_t k = 0; k < nv; ++k) out.vertices[k] = R * body.vertices[k] + x;
+  const std::size_t nf = body.faces.size();
   out.faces.resize(nf);
   for (std::size_t f = 0; f < nf; ++f) out.faces[f].assign(body.faces[f].begin(), body.faces[f].end());
+  out.area.assign(body.area.begin(), body.area.end());
+  out.vertices.resize(body.vertices.size());
   out.normal.resize(nf);
   out.offset.resize(nf);
+  out.edges.resize(body.edges.size());
+  move_placed(body, R, x, out);
+}
+
+void move_placed(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out)
+{
+  const std::size_t nv = body.vertices.size(), nf = body.faces.size(), ne = body.edges.size();
+  for (std::size_t k = 0; k < nv; ++k) out.vertices[k] = R * body.vertices[k] + x;
   for (std::size_t f = 0; f < nf; ++f) {
     out.normal[f] = R * body.normal[f];
     out.offset[f] = body.offset[f] + out.normal[f].dot(x);
   }
-  out.area.assign(body.area.begin(), body.area.end());
-  out.edges.resize(ne);
   for (std::size_t k = 0; k < ne; ++k) {
     const ConvexBody::Edge &e = body.edges[k];
     out.edges[k] = {e.a, e.b, e.fa, e.fb, R * e.dir, R * e.arc};

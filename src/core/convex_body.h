@@ -39,6 +39,10 @@ ConvexBody convex_body(const Polyhedron &shape, const Vec3 &center);
 // arrays are reused, so that placing every cell at every step allocates nothing
 void place(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out);
 
+// `out`, placed from `body` before, turned by R and moved to x: the same as place, computing
+// only what moves (its faces' vertex lists and areas are body's already)
+void move_placed(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out);
+
 }    // namespace bcm
 
 #endif

@@ -32,12 +32,23 @@ struct FaceQuery {
   int face = -1;
 };
 
-FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert)
+// the face of a that separates b most (the lowest index of equals), or one that separates them
+// by more than alert. Face `first`, if any, is tried first: the last step's best face, its
+// separation a floor that ends the other faces' loops after a vertex or two. The result is the
+// same as in index order, but which separating face is returned.
+FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert, int first)
 {
   FaceQuery q;
-  for (int f = 0; f < int(a.faces.size()); ++f) {
+  const int nf = int(a.faces.size());
+  if (first >= nf) first = -1;
+  if (first >= 0) {
+    q.sep = face_separation(a, first, b), q.face = first;
+    if (q.sep > alert) return q;
+  }
+  for (int f = 0; f < nf; ++f) {
+    if (f == first) continue;
     const double s = face_separation(a, f, b, q.sep);
-    if (s > q.sep) q.sep = s, q.face = f;
+    if (s > q.sep || (s == q.sep && f < q.face)) q.sep = s, q.face = f;
     if (s > alert) break;    // a separating axis: no contact
   }
   return q;
@@ -268,21 +279,22 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   m.npoints = 0;
   SeparatingFeature unused;
   SeparatingFeature &feature = separating ? *separating : unused;
-  feature = SeparatingFeature();
+  feature.kind = SeparatingFeature::NONE, feature.i = feature.j = -1;
   if ((b.center - a.center).norm() > a.radius + b.radius + alert) return false;
-  const FaceQuery fa = best_face(a, b, alert);
+  const FaceQuery fa = best_face(a, b, alert, feature.face_a);
   if (fa.sep > alert) {
-    feature = {SeparatingFeature::FACE_A, fa.face, -1};
+    feature.kind = SeparatingFeature::FACE_A, feature.i = fa.face;
     return false;
   }
-  const FaceQuery fb = best_face(b, a, alert);
+  const FaceQuery fb = best_face(b, a, alert, feature.face_b);
   if (fb.sep > alert) {
-    feature = {SeparatingFeature::FACE_B, fb.face, -1};
+    feature.kind = SeparatingFeature::FACE_B, feature.i = fb.face;
     return false;
   }
+  feature.face_a = fa.face, feature.face_b = fb.face;
   const EdgeQuery ee = best_edges(a, b, alert);
   if (ee.sep > alert) {
-    feature = {SeparatingFeature::EDGES, ee.ea, ee.eb};
+    feature.kind = SeparatingFeature::EDGES, feature.i = ee.ea, feature.j = ee.eb;
     return false;
   }
 

@@ -23,10 +23,13 @@ struct ContactManifold {
 };
 
 // What separated two cells by more than the alert distance: a face of A or of B, or an edge
-// pair whose Gauss-map arcs cross (i, j: indices into the bodies' faces or edges).
+// pair whose Gauss-map arcs cross (i, j: indices into the bodies' faces or edges). face_a and
+// face_b are the faces of A and B that came nearest to separating them at the last test that
+// got past both face searches: collide tries them first, which changes its cost, not its result.
 struct SeparatingFeature {
   enum Kind : int { NONE, FACE_A, FACE_B, EDGES } kind = NONE;
   int i = -1, j = -1;
+  int face_a = -1, face_b = -1;
 };
 
 // Points of A and B closer than `alert` (a distance); false when none. On a false return,

@@ -297,6 +297,76 @@ TEST(PolyhedronContact, ALastSeparatingFeatureRejectsOnlyWhatTheFullTestRejects)
               separated, rejected, touched);
 }
 
+namespace {
+// the same contact, bit for bit
+void expect_same_manifold(bool ca, const ContactManifold &ma, bool cb, const ContactManifold &mb, int t, int step)
+{
+  ASSERT_EQ(ca, cb) << "trial " << t << " step " << step;
+  if (!ca) return;
+  ASSERT_EQ(ma.npoints, mb.npoints) << "trial " << t << " step " << step;
+  EXPECT_EQ(ma.kind, mb.kind) << "trial " << t << " step " << step;
+  EXPECT_TRUE(ma.normal == mb.normal) << "trial " << t << " step " << step;
+  for (int k = 0; k < ma.npoints; ++k) {
+    EXPECT_TRUE(ma.points[k].x == mb.points[k].x) << "trial " << t << " step " << step;
+    EXPECT_EQ(ma.points[k].gap, mb.points[k].gap) << "trial " << t << " step " << step;
+  }
+}
+}    // namespace
+
+TEST(PolyhedronContact, TheLastTestsFacesTriedFirstChangeNotTheContact)
+{
+  // random hulls pushed into each other, turning: the contact found with the faces kept from the
+  // last step, or with any face indices, is the one a fresh test finds
+  Rng rng(5);
+  const double alert = 0.02;
+  int contacts = 0, hinted = 0;
+  for (int t = 0; t < 100; ++t) {
+    std::vector<Vec3> pa, pb;
+    for (int k = 0; k < 16; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
+    const Polyhedron ha = convex_hull(pa), hb = convex_hull(pb);
+    const ConvexBody a0 = convex_body(transformed(ha, Quat::Identity(), -mass_properties(ha).centroid), Vec3::Zero());
+    const ConvexBody b0 = convex_body(transformed(hb, Quat::Identity(), -mass_properties(hb).centroid), Vec3::Zero());
+    const Vec3 dir = unit_vector(rng), spin_a = 0.02 * unit_vector(rng), spin_b = 0.02 * unit_vector(rng);
+    Quat qa = random_rotation(rng), qb = random_rotation(rng);
+    SeparatingFeature last;
+    ConvexBody a, b;
+    for (int step = 0; step < 120; ++step) {
+      bcm::place(a0, qa.toRotationMatrix(), Vec3::Zero(), a);
+      bcm::place(b0, qb.toRotationMatrix(), (1.0 - 0.005 * step) * dir, b);
+      ContactManifold fresh, kept, any;
+      const bool cf = collide(a, b, alert, fresh);
+      hinted += last.face_a >= 0;
+      const bool ck = collide(a, b, alert, kept, &last);
+      SeparatingFeature arbitrary;
+      arbitrary.face_a = int(uniform(rng, 0.0, 1.5 * a.faces.size()));    // beyond the faces too
+      arbitrary.face_b = int(uniform(rng, 0.0, 1.5 * b.faces.size()));
+      const bool ca = collide(a, b, alert, any, &arbitrary);
+      expect_same_manifold(cf, fresh, ck, kept, t, step);
+      expect_same_manifold(cf, fresh, ca, any, t, step);
+      contacts += cf;
+      qa = (Quat(Eigen::AngleAxisd(spin_a.norm(), spin_a.normalized())) * qa).normalized();
+      qb = (Quat(Eigen::AngleAxisd(spin_b.norm(), spin_b.normalized())) * qb).normalized();
+    }
+  }
+  EXPECT_GT(contacts, 2000);
+  EXPECT_GT(hinted, 2000);
+
+  // two faces of a cube equally near a cube at its edge: the lower index is the reference face,
+  // whichever was tried first
+  const ConvexBody c = place(make_box(1, 1, 1), Quat::Identity(), Vec3::Zero());
+  const ConvexBody d = place(make_box(1, 1, 1), Quat::Identity(), Vec3(1.01, 1.01, 0.3));
+  ContactManifold fresh;
+  ASSERT_TRUE(collide(c, d, 0.05, fresh));
+  for (int f = 0; f < int(c.faces.size()); ++f)
+    for (int g = 0; g < int(d.faces.size()); ++g) {
+      SeparatingFeature hint;
+      hint.face_a = f, hint.face_b = g;
+      ContactManifold m;
+      const bool touching = collide(c, d, 0.05, m, &hint);
+      expect_same_manifold(true, fresh, touching, m, f, g);
+    }
+}
+
 TEST(ConvexBody, PlacedFromItsBodyFrameIsTheBodyBuiltWhereItIs)
 {
   // what the detection uses at every step (place) against building the placed shape anew
@@ -332,6 +402,26 @@ TEST(ConvexBody, PlacedFromItsBodyFrameIsTheBodyBuiltWhereItIs)
     }
     EXPECT_LT((placed.center - x).norm(), 1e-15);
     EXPECT_NEAR(placed.radius, built.radius, 1e-14);
+
+    // placed once, then moved (the same cell in the same slot at the next step): what place
+    // gives there, bit for bit
+    const Quat q2 = random_rotation(rng);
+    const Vec3 x2 = uniform(rng, 0.0, 3.0) * unit_vector(rng);
+    ConvexBody moved = placed, fresh;
+    move_placed(body, q2.toRotationMatrix(), x2, moved);
+    place(body, q2.toRotationMatrix(), x2, fresh);
+    EXPECT_EQ(moved.faces, fresh.faces);
+    EXPECT_EQ(moved.area, fresh.area);
+    EXPECT_TRUE(moved.vertices == fresh.vertices);
+    EXPECT_TRUE(moved.normal == fresh.normal);
+    EXPECT_EQ(moved.offset, fresh.offset);
+    ASSERT_EQ(moved.edges.size(), fresh.edges.size());
+    for (std::size_t k = 0; k < fresh.edges.size(); ++k) {
+      const auto &e = moved.edges[k], &g = fresh.edges[k];
+      EXPECT_TRUE(e.a == g.a && e.b == g.b && e.fa == g.fa && e.fb == g.fb && e.dir == g.dir && e.arc == g.arc);
+    }
+    EXPECT_TRUE(moved.center == fresh.center);
+    EXPECT_EQ(moved.radius, fresh.radius);
   }
 }
 
