@@ -291,7 +291,9 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
     feature.kind = SeparatingFeature::FACE_B, feature.i = fb.face;
     return false;
   }
-  feature.face_a = fa.face, feature.face_b = fb.face;
+  // (a cell of more faces than a hint can hold is searched in order)
+  feature.face_a = std::int16_t(fa.face <= INT16_MAX ? fa.face : -1);
+  feature.face_b = std::int16_t(fb.face <= INT16_MAX ? fb.face : -1);
   const EdgeQuery ee = best_edges(a, b, alert);
   if (ee.sep > alert) {
     feature.kind = SeparatingFeature::EDGES, feature.i = ee.ea, feature.j = ee.eb;

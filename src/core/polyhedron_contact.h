@@ -7,6 +7,8 @@
 
 #include "core/convex_body.h"
 
+#include <cstdint>
+
 namespace bcm {
 
 struct ContactPoint {
@@ -27,9 +29,9 @@ struct ContactManifold {
 // face_b are the faces of A and B that came nearest to separating them at the last test that
 // got past both face searches: collide tries them first, which changes its cost, not its result.
 struct SeparatingFeature {
-  enum Kind : int { NONE, FACE_A, FACE_B, EDGES } kind = NONE;
+  enum Kind : std::int8_t { NONE, FACE_A, FACE_B, EDGES } kind = NONE;
   int i = -1, j = -1;
-  int face_a = -1, face_b = -1;
+  std::int16_t face_a = -1, face_b = -1;    // a pair is kept per neighbour pair: kept small
 };
 
 // Points of A and B closer than `alert` (a distance); false when none. On a false return,

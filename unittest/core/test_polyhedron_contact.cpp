@@ -338,8 +338,8 @@ TEST(PolyhedronContact, TheLastTestsFacesTriedFirstChangeNotTheContact)
       hinted += last.face_a >= 0;
       const bool ck = collide(a, b, alert, kept, &last);
       SeparatingFeature arbitrary;
-      arbitrary.face_a = int(uniform(rng, 0.0, 1.5 * a.faces.size()));    // beyond the faces too
-      arbitrary.face_b = int(uniform(rng, 0.0, 1.5 * b.faces.size()));
+      arbitrary.face_a = std::int16_t(uniform(rng, 0.0, 1.5 * a.faces.size()));    // beyond the faces too
+      arbitrary.face_b = std::int16_t(uniform(rng, 0.0, 1.5 * b.faces.size()));
       const bool ca = collide(a, b, alert, any, &arbitrary);
       expect_same_manifold(cf, fresh, ck, kept, t, step);
       expect_same_manifold(cf, fresh, ca, any, t, step);
@@ -360,7 +360,7 @@ TEST(PolyhedronContact, TheLastTestsFacesTriedFirstChangeNotTheContact)
   for (int f = 0; f < int(c.faces.size()); ++f)
     for (int g = 0; g < int(d.faces.size()); ++g) {
       SeparatingFeature hint;
-      hint.face_a = f, hint.face_b = g;
+      hint.face_a = std::int16_t(f), hint.face_b = std::int16_t(g);
       ContactManifold m;
       const bool touching = collide(c, d, 0.05, m, &hint);
       expect_same_manifold(true, fresh, touching, m, f, g);
