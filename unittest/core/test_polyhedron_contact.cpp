@@ -255,6 +255,37 @@ TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxisOfCellsOfManyEdges)
   }
 }
 
+namespace {
+// two random hulls of n points about their centroids: b approaches a along dir while both turn
+// by `spin` radians per step, as two cells between steps
+struct ApproachingPair {
+  ConvexBody a0, b0;
+  Vec3 dir, spin_a, spin_b;
+  Quat qa, qb;
+  ApproachingPair(Rng &rng, int n, double spin)
+  {
+    std::vector<Vec3> pa, pb;
+    for (int k = 0; k < n; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
+    const Polyhedron ha = convex_hull(pa), hb = convex_hull(pb);
+    a0 = convex_body(transformed(ha, Quat::Identity(), -mass_properties(ha).centroid), Vec3::Zero());
+    b0 = convex_body(transformed(hb, Quat::Identity(), -mass_properties(hb).centroid), Vec3::Zero());
+    dir = unit_vector(rng), spin_a = spin * unit_vector(rng), spin_b = spin * unit_vector(rng);
+    qa = random_rotation(rng), qb = random_rotation(rng);
+  }
+  // a at the origin, b at `distance` along dir
+  void place_at(double distance, ConvexBody &a, ConvexBody &b) const
+  {
+    bcm::place(a0, qa.toRotationMatrix(), Vec3::Zero(), a);
+    bcm::place(b0, qb.toRotationMatrix(), distance * dir, b);
+  }
+  void turn()
+  {
+    qa = (Quat(Eigen::AngleAxisd(spin_a.norm(), spin_a.normalized())) * qa).normalized();
+    qb = (Quat(Eigen::AngleAxisd(spin_b.norm(), spin_b.normalized())) * qb).normalized();
+  }
+};
+}    // namespace
+
 TEST(PolyhedronContact, ALastSeparatingFeatureRejectsOnlyWhatTheFullTestRejects)
 {
   // random hulls brought together in small steps, turning, as cells between two steps: the face
@@ -264,19 +295,12 @@ TEST(PolyhedronContact, ALastSeparatingFeatureRejectsOnlyWhatTheFullTestRejects)
   const double alert = 0.02;
   int separated = 0, rejected = 0, touched = 0;
   for (int t = 0; t < 200; ++t) {
-    std::vector<Vec3> pa, pb;
-    for (int k = 0; k < 12; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
-    const Polyhedron ha = convex_hull(pa), hb = convex_hull(pb);
-    const ConvexBody a0 = convex_body(transformed(ha, Quat::Identity(), -mass_properties(ha).centroid), Vec3::Zero());
-    const ConvexBody b0 = convex_body(transformed(hb, Quat::Identity(), -mass_properties(hb).centroid), Vec3::Zero());
-    const Vec3 dir = unit_vector(rng), spin_a = 0.01 * unit_vector(rng), spin_b = 0.01 * unit_vector(rng);
-    Quat qa = random_rotation(rng), qb = random_rotation(rng);
+    ApproachingPair pair(rng, 12, 0.01);
     SeparatingFeature last;
     ConvexBody a, b;
     for (int step = 0; step < 150; ++step) {
       // b from 1.2 apart towards a by 0.005 per step
-      bcm::place(a0, qa.toRotationMatrix(), Vec3::Zero(), a);
-      bcm::place(b0, qb.toRotationMatrix(), (1.2 - 0.005 * step) * dir, b);
+      pair.place_at(1.2 - 0.005 * step, a, b);
       const bool cached = step > 0 && still_separated(a, b, last, alert);
       ContactManifold m;
       const bool contact = collide(a, b, alert, m, &last);
@@ -287,8 +311,7 @@ TEST(PolyhedronContact, ALastSeparatingFeatureRejectsOnlyWhatTheFullTestRejects)
         rejected += cached;
       }
       touched += contact;
-      qa = (Quat(Eigen::AngleAxisd(spin_a.norm(), spin_a.normalized())) * qa).normalized();
-      qb = (Quat(Eigen::AngleAxisd(spin_b.norm(), spin_b.normalized())) * qb).normalized();
+      pair.turn();
     }
   }
   EXPECT_GT(touched, 1000);
@@ -321,18 +344,11 @@ TEST(PolyhedronContact, TheLastTestsFacesTriedFirstChangeNotTheContact)
   const double alert = 0.02;
   int contacts = 0, hinted = 0;
   for (int t = 0; t < 100; ++t) {
-    std::vector<Vec3> pa, pb;
-    for (int k = 0; k < 16; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
-    const Polyhedron ha = convex_hull(pa), hb = convex_hull(pb);
-    const ConvexBody a0 = convex_body(transformed(ha, Quat::Identity(), -mass_properties(ha).centroid), Vec3::Zero());
-    const ConvexBody b0 = convex_body(transformed(hb, Quat::Identity(), -mass_properties(hb).centroid), Vec3::Zero());
-    const Vec3 dir = unit_vector(rng), spin_a = 0.02 * unit_vector(rng), spin_b = 0.02 * unit_vector(rng);
-    Quat qa = random_rotation(rng), qb = random_rotation(rng);
+    ApproachingPair pair(rng, 16, 0.02);
     SeparatingFeature last;
     ConvexBody a, b;
     for (int step = 0; step < 120; ++step) {
-      bcm::place(a0, qa.toRotationMatrix(), Vec3::Zero(), a);
-      bcm::place(b0, qb.toRotationMatrix(), (1.0 - 0.005 * step) * dir, b);
+      pair.place_at(1.0 - 0.005 * step, a, b);
       ContactManifold fresh, kept, any;
       const bool cf = collide(a, b, alert, fresh);
       hinted += last.face_a >= 0;
@@ -344,8 +360,7 @@ TEST(PolyhedronContact, TheLastTestsFacesTriedFirstChangeNotTheContact)
       expect_same_manifold(cf, fresh, ck, kept, t, step);
       expect_same_manifold(cf, fresh, ca, any, t, step);
       contacts += cf;
-      qa = (Quat(Eigen::AngleAxisd(spin_a.norm(), spin_a.normalized())) * qa).normalized();
-      qb = (Quat(Eigen::AngleAxisd(spin_b.norm(), spin_b.normalized())) * qb).normalized();
+      pair.turn();
     }
   }
   EXPECT_GT(contacts, 2000);
