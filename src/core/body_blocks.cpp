@@ -47,6 +47,19 @@ void add_to_cells(const std::vector<int> &cells, const Eigen::Ref<const Eigen::V
   }
 }
 
+// dv = sum_j K_j g_j over the six contiguous columns K_j (length n) of a body's share of K^-1:
+// the inner loop of a sweep that touches a block. GCC also compiles it for AVX2 and picks that at
+// run time (glibc's ifunc); without contracted multiply-adds both give the same bits.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
+__attribute__((target_clones("arch=x86-64-v3", "default"), optimize("fp-contract=off")))
+#endif
+void block_response(const double *K, int n, const double *g, double *dv)
+{
+  for (int i = 0; i < n; i++)
+    dv[i] = K[i] * g[0] + K[n + i] * g[1] + K[2 * n + i] * g[2] + K[3 * n + i] * g[3] + K[4 * n + i] * g[4] +
+        K[5 * n + i] * g[5];
+}
+
 }    // namespace
 
 void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies)
@@ -136,9 +149,11 @@ void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vect
       continue;
     }
     // the block's response K^-1 H dr: the six columns of the body are contiguous in K^-1, one
-    // product over them (a vector on the stack), then shared out to the cells
+    // pass over them into a vector on the stack, then shared out to the cells
     const Block &blk = blocks[bl];
-    const BlockVector dv = blk.Kinv.middleCols<6>(6 * slot[body]) * g;
+    const int n = int(blk.Kinv.rows());
+    BlockVector dv(n);
+    block_response(blk.Kinv.data() + std::size_t(6 * slot[body]) * n, n, g.data(), dv.data());
     add_to_cells(blk.cells, dv, bodies);
   }
 }
