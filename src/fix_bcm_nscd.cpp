@@ -55,7 +55,7 @@ Vec3 vec_of(const double *v) { return Vec3(v[0], v[1], v[2]); }
 FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), walls(new BCMWalls(lmp, "bcm/nscd")), history(nullptr), cells(nullptr), bond(nullptr),
     list(nullptr), cutoff(0.0), last_sweeps(0), last_contacts(0), last_points(0), last_residual(0.0),
-    last_min_gap(0.0), last_energy_tol(0.0), nonconverged(0), stalled(0), nsteps(0), total_sweeps(0),
+    last_min_gap(0.0), last_energy_tol(0.0), nonconverged(0), own_nonconverged(0), stalled(0), nsteps(0), total_sweeps(0),
     total_point_sweeps(0), total_swept_sweeps(0), last_swept(0), total_cells(0), time_detect(0.0), time_solve(0.0),
     time_sweeps(0.0), warnings(0)
 {
@@ -271,6 +271,7 @@ void FixBCMNSCD::post_force(int)
   const bcm::NlgsResult res = solve();
   if (!res.converged) {
     nonconverged++;
+    own_nonconverged++;
     if (comm->me == 0 && warnings++ < 10)
       error->warning(FLERR, "Fix bcm/nscd: NLGS not converged at step {} after {} sweeps (residual {:.3g}, tol {})",
                      update->ntimestep, res.sweeps, res.residual, settings.nlgs.tol);
@@ -494,7 +495,7 @@ void FixBCMNSCD::post_run()
                  "time per step {:.4g} s "
                  "(detection {:.3g} us per cell, solve set-up {:.3g} s per step, sweeps {:.3g} ns per contact point per sweep, "
                  "{:.3g} per swept point); memory {:.0f} bytes per cell\n",
-                 id, nsteps, double(total_sweeps) / nsteps, nonconverged, stalled, (time_detect + time_solve) / nsteps,
+                 id, nsteps, double(total_sweeps) / nsteps, own_nonconverged, stalled, (time_detect + time_solve) / nsteps,
                  per_cell, (time_solve - time_sweeps) / nsteps, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
 }
 

@@ -147,7 +147,10 @@ class FixBCMNSCD : public Fix {
   double last_residual, last_min_gap;
   double last_energy_tol;    // tol times sum W R . R at the last check of the last step (J)
   // swept: the points the sweeps solve (not the bond points inside a block, solved with it)
-  bigint nonconverged, stalled, nsteps, total_sweeps, total_point_sweeps, total_swept_sweeps, last_swept, total_cells;
+  // nonconverged goes on from a restart (output 5); own_nonconverged, in the run summary, is
+  // over this fix's steps only, as nsteps is
+  bigint nonconverged, own_nonconverged, stalled, nsteps;
+  bigint total_sweeps, total_point_sweeps, total_swept_sweeps, last_swept, total_cells;
   double time_detect, time_solve, time_sweeps;    // time_sweeps: inside nlgs_solve, part of time_solve
   int warnings;
 
