@@ -38,6 +38,8 @@ ConvexBody convex_body(const Polyhedron &p, const Vec3 &center)
     c.edges.push_back({fwd[0], fwd[1], fwd[2], bwd[2], c.vertices[fwd[1]] - c.vertices[fwd[0]],
                        c.normal[fwd[2]].cross(c.normal[bwd[2]])});
   }
+  c.inradius = nf > 0 ? std::numeric_limits<double>::max() : -1.0;
+  for (int f = 0; f < nf; ++f) c.inradius = std::min(c.inradius, c.offset[f] - c.normal[f].dot(center));
   return c;
 }
 
@@ -68,6 +70,7 @@ void move_placed(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBod
   }
   out.center = R * body.center + x;
   out.radius = body.radius;
+  out.inradius = body.inradius;
 }
 
 double depth_in(const ConvexBody &b, const Vec3 &x)

@@ -22,6 +22,7 @@ struct ConvexBody {
   std::vector<Edge> edges;
   Vec3 center = Vec3::Zero();    // centroid (a point inside)
   double radius = 0.0;           // bounding radius about center
+  double inradius = -1.0;        // of the largest ball about center inside; < 0: center outside
 };
 
 // bytes held by b's arrays, itself included

@@ -106,39 +106,91 @@ inline int lowest_bit(std::uint64_t w)
 #endif
 }
 
+// the edge search's work arrays, reused from call to call (one per thread)
+struct EdgeScratch {
+  std::vector<char> keep_a, keep_b, used;
+  std::vector<double> height;
+  std::vector<int> faces_a, faces_b;
+  std::vector<std::uint64_t> masks;
+};
+
+// Which edges of a can be in a pair that separates by more than `floor`. For a pair whose arcs
+// cross, the axis u lies on the arc of a's edge i and b's edge is b's support along -u, so the
+// separation is at most u . (c - x) - r for any x on the edge and the ball of radius r about b's
+// center c inside b. Over the arc, u = s n1 + t n2 (the edge's two face normals) with s, t >= 0
+// and 1 <= s + t <= 2 / |n1 + n2|, so u . (c - x) <= 2 h / |n1 + n2| with h = max(h1, h2), h_f
+// the height of c over face f (h itself where h <= 0). No pair of a skipped edge passes `floor`
+// (a margin covers rounding), so the search over the others returns what the full one does
+// wherever it matters (doc/Howto_bcm.rst, "Contact detection"). False if all are skipped.
+bool relevant_edges(const ConvexBody &a, const ConvexBody &b, double floor, std::vector<char> &keep,
+                    std::vector<double> &height)
+{
+  const int ne = int(a.edges.size());
+  keep.assign(std::size_t(ne), 1);
+  if (b.inradius < 0.0) return ne > 0;
+  const double limit = floor + b.inradius - 1e-9 * (a.radius + b.radius);
+  height.resize(a.normal.size());
+  for (std::size_t f = 0; f < a.normal.size(); ++f) height[f] = a.normal[f].dot(b.center) - a.offset[f];
+  bool any = false;
+  for (int i = 0; i < ne; ++i) {
+    const auto &e = a.edges[i];
+    const double h = std::max(height[e.fa], height[e.fb]);
+    // h <= 0: the bound is h; h > 0: 2 h / |n1 + n2| > limit, squared, |n1 + n2|^2 = 2 (1 + n1 . n2)
+    if (h <= 0.0) keep[i] = h > limit;
+    else keep[i] = limit < 0.0 || 2.0 * h * h > limit * limit * (1.0 + a.normal[e.fa].dot(a.normal[e.fb]));
+    any = any || keep[i];
+  }
+  return any;
+}
+
 // the edge pairs whose arcs cross: the only edge axes that can be the axis of least
 // penetration. The Gauss-map test of a pair reads the signs of four products, each of a face
 // normal of one cell with an arc of the other (the same numbers as edge_pair's, so the same
 // pairs pass). Their signs are kept as bit masks over b's edges, NW words of 64: those of a's
-// normals with b's arcs once per pair, those of b's normals with an arc of a once per edge of
-// a, spread to b's edges through the masks of the edges that run along each face. A word of
-// edges of b is then tested at once, and only the pairs that pass are measured, in the order
-// of the pair loop. NW is a constant so that an edge's masks stay in registers.
-template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexBody &b, double alert)
+// normals with b's arcs once per face of a that a kept edge runs along, those of b's normals
+// with an arc of a once per kept edge of a, spread to b's edges through the masks of the edges
+// that run along each face. A word of edges of b is then tested at once, and only the pairs of
+// kept edges that pass are measured, in the order of the pair loop. NW is a constant so that an
+// edge's masks stay in registers.
+template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexBody &b, double alert, EdgeScratch &work)
 {
   using Word = std::uint64_t;
   EdgeQuery q;
   const int nb = int(b.edges.size()), nfa = int(a.normal.size()), nfb = int(b.normal.size());
-  // per face of a: the edges j of b with a.normal . b.arc_j > 0 (pos), < 0 (neg); per face f of
-  // b: the edges of b whose first face is f, whose second is f
-  thread_local std::vector<Word> store;
-  store.assign(std::size_t(2 * (nfa + nfb)) * NW, 0);
-  Word *a_pos = store.data(), *a_neg = a_pos + nfa * NW, *b_first = a_neg + nfa * NW, *b_second = b_first + nfb * NW;
+  const std::vector<char> &keep_a = work.keep_a, &keep_b = work.keep_b;
+  std::vector<int> &faces_a = work.faces_a, &faces_b = work.faces_b;
+  std::vector<char> &used = work.used;
+  // per face of a: the kept edges j of b with a.normal . b.arc_j > 0 (pos), < 0 (neg); per face
+  // f of b: the kept edges of b whose first face is f, whose second is f
+  work.masks.assign(std::size_t(2 * (nfa + nfb)) * NW, 0);
+  Word *a_pos = work.masks.data(), *a_neg = a_pos + nfa * NW, *b_first = a_neg + nfa * NW, *b_second = b_first + nfb * NW;
+  Word kept_b[NW] = {};
+  used.assign(std::size_t(nfa + nfb), 0);
+  faces_b.clear();
   for (int j = 0; j < nb; ++j) {
+    if (!keep_b[j]) continue;
     const Word bit = Word(1) << (j % 64);
-    b_first[b.edges[j].fa * NW + j / 64] |= bit;
-    b_second[b.edges[j].fb * NW + j / 64] |= bit;
+    const auto &e = b.edges[j];
+    kept_b[j / 64] |= bit;
+    b_first[e.fa * NW + j / 64] |= bit;
+    b_second[e.fb * NW + j / 64] |= bit;
+    for (int f : {e.fa, e.fb})
+      if (!used[nfa + f]) used[nfa + f] = 1, faces_b.push_back(f);
   }
-  for (int g = 0; g < nfa; ++g) {
+  faces_a.clear();
+  for (int i = 0; i < int(a.edges.size()); ++i) {
+    if (!keep_a[i]) continue;
+    for (int g : {a.edges[i].fa, a.edges[i].fb})
+      if (!used[g]) used[g] = 1, faces_a.push_back(g);
+  }
+  for (int g : faces_a) {
     const Vec3 n = a.normal[g];
-    // the words past b's last edge stay zero
-    for (int w = 0; w < NW && 64 * w < nb; ++w) {
-      // word w's edges, k its bit: the masks built in registers
-      const ConvexBody::Edge *e = b.edges.data() + 64 * w;
-      const int nk = std::min(64, nb - 64 * w);
+    for (int w = 0; w < NW; ++w) {
+      // word w's kept edges, k its bit: the masks built in registers
       Word pos = 0, neg = 0;
-      for (int k = 0; k < nk; ++k) {
-        const double d = n.dot(e[k].arc);
+      for (Word m = kept_b[w]; m; m &= m - 1) {
+        const int k = lowest_bit(m);
+        const double d = n.dot(b.edges[64 * w + k].arc);
         pos |= Word(d > 0.0) << k;
         neg |= Word(d < 0.0) << k;
       }
@@ -148,11 +200,12 @@ template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexB
   Vec3 axis;
   double s;
   for (int i = 0; i < int(a.edges.size()); ++i) {
+    if (!keep_a[i]) continue;
     const auto &ea = a.edges[i];
     // the edges j of b with b's first (second) face's normal . a's arc < 0 (pos) or > 0 (neg),
-    // i.e. cba (dba) > 0, < 0
+    // i.e. cba (dba) > 0, < 0; the faces no kept edge of b runs along add nothing
     Word c_pos[NW] = {}, c_neg[NW] = {}, d_pos[NW] = {}, d_neg[NW] = {};
-    for (int f = 0; f < nfb; ++f) {
+    for (int f : faces_b) {
       const double u = b.normal[f].dot(ea.arc);    // cba or dba = -u, for the edges along f
       const Word below = -Word(u < 0.0), above = -Word(u > 0.0);
       const Word *first = b_first + f * NW, *second = b_second + f * NW;
@@ -167,7 +220,7 @@ template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexB
       // cba dba < 0, adc bdc < 0 and cba bdc > 0 (arcs_cross)
       Word pass = ((c_pos[w] & d_neg[w]) | (c_neg[w] & d_pos[w])) &
           ((adc_pos[w] & bdc_neg[w]) | (adc_neg[w] & bdc_pos[w])) & ((c_pos[w] & bdc_pos[w]) | (c_neg[w] & bdc_neg[w]));
-      for (; pass; pass &= pass - 1) {
+      for (pass &= kept_b[w]; pass; pass &= pass - 1) {
         const int j = 64 * w + lowest_bit(pass);
         if (!edge_axis(a, i, b, j, axis, s)) continue;
         if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
@@ -178,19 +231,25 @@ template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexB
   return q;
 }
 
-EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert)
+// the best crossing edge pair, or the first that separates by more than alert; pairs that
+// cannot separate by more than floor <= alert may be left out, and then q.sep <= floor
+EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert, double floor)
 {
-  const std::size_t nb = b.edges.size();
-  if (nb <= 64) return best_edges_masked<1>(a, b, alert);
-  if (nb <= 128) return best_edges_masked<2>(a, b, alert);
-  if (nb <= 256) return best_edges_masked<4>(a, b, alert);
-  // a cell of more than 256 edges: pair by pair, the same test
   EdgeQuery q;
+  thread_local EdgeScratch work;
+  if (!relevant_edges(a, b, floor, work.keep_a, work.height) || !relevant_edges(b, a, floor, work.keep_b, work.height))
+    return q;
+  const std::vector<char> &keep_a = work.keep_a, &keep_b = work.keep_b;
+  const std::size_t nb = b.edges.size();
+  if (nb <= 64) return best_edges_masked<1>(a, b, alert, work);
+  if (nb <= 128) return best_edges_masked<2>(a, b, alert, work);
+  if (nb <= 256) return best_edges_masked<4>(a, b, alert, work);
+  // a cell of more than 256 edges: pair by pair, the same test
   Vec3 axis;
   double s;
   for (int i = 0; i < int(a.edges.size()); ++i)
     for (int j = 0; j < int(nb); ++j) {
-      if (!edge_pair(a, i, b, j, axis, s)) continue;
+      if (!keep_a[i] || !keep_b[j] || !edge_pair(a, i, b, j, axis, s)) continue;
       if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
       if (s > alert) return q;
     }
@@ -294,16 +353,16 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   // (a cell of more faces than a hint can hold is searched in order)
   feature.face_a = std::int16_t(fa.face <= INT16_MAX ? fa.face : -1);
   feature.face_b = std::int16_t(fb.face <= INT16_MAX ? fb.face : -1);
-  const EdgeQuery ee = best_edges(a, b, alert);
+  const double size = a.radius + b.radius;
+  const double sface = std::max(fa.sep, fb.sep);
+  // a face axis unless an edge pair separates clearly more: face contacts give stable manifolds
+  const double edge_floor = sface + 1e-4 * size + 0.05 * std::fabs(sface);
+  const EdgeQuery ee = best_edges(a, b, alert, std::min(alert, edge_floor));
   if (ee.sep > alert) {
     feature.kind = SeparatingFeature::EDGES, feature.i = ee.ea, feature.j = ee.eb;
     return false;
   }
-
-  const double size = a.radius + b.radius;
-  const double sface = std::max(fa.sep, fb.sep);
-  // a face axis unless an edge pair separates clearly more: face contacts give stable manifolds
-  if (ee.ea >= 0 && ee.sep > sface + 1e-4 * size + 0.05 * std::fabs(sface)) {
+  if (ee.ea >= 0 && ee.sep > edge_floor) {
     const auto &ea = a.edges[ee.ea], &eb = b.edges[ee.eb];
     Vec3 ca, cb;
     closest_points(a.vertices[ea.a], a.vertices[ea.b] - a.vertices[ea.a], b.vertices[eb.a],

@@ -257,15 +257,18 @@ TEST(PolyhedronContact, GaussMapPruningKeepsTheSeparatingAxisOfCellsOfManyEdges)
 
 namespace {
 // two random hulls of n points about their centroids: b approaches a along dir while both turn
-// by `spin` radians per step, as two cells between steps
+// by `spin` radians per step, as two cells between steps; `thickness` < 1 flattens both into
+// lenses, whose rims meet edge on edge
 struct ApproachingPair {
   ConvexBody a0, b0;
   Vec3 dir, spin_a, spin_b;
   Quat qa, qb;
-  ApproachingPair(Rng &rng, int n, double spin)
+  ApproachingPair(Rng &rng, int n, double spin, double thickness = 1.0)
   {
     std::vector<Vec3> pa, pb;
     for (int k = 0; k < n; ++k) pa.push_back(0.5 * unit_vector(rng)), pb.push_back(0.5 * unit_vector(rng));
+    for (Vec3 &v : pa) v.z() *= thickness;
+    for (Vec3 &v : pb) v.z() *= thickness;
     const Polyhedron ha = convex_hull(pa), hb = convex_hull(pb);
     a0 = convex_body(transformed(ha, Quat::Identity(), -mass_properties(ha).centroid), Vec3::Zero());
     b0 = convex_body(transformed(hb, Quat::Identity(), -mass_properties(hb).centroid), Vec3::Zero());
@@ -382,6 +385,39 @@ TEST(PolyhedronContact, TheLastTestsFacesTriedFirstChangeNotTheContact)
     }
 }
 
+TEST(PolyhedronContact, EdgesThatCannotSeparateLeftOutChangeNotTheContact)
+{
+  // the edge search leaves out the edges whose pairs cannot separate the cells by more than the
+  // face axes do (the ball inside the other cell bounds that); a cell whose ball is unknown
+  // (inradius < 0) has its edges searched in full: both give the same contact and the same
+  // separating feature, bit for bit, over random hulls pushed into each other while turning
+  Rng rng(13);
+  const double alert = 0.02;
+  int contacts = 0, edge_contacts = 0, edge_separated = 0;
+  for (int t = 0; t < 300; ++t) {
+    ApproachingPair pair(rng, 16, 0.02, t % 3 ? 1.0 : 0.25);
+    ConvexBody a, b;
+    for (int step = 0; step < 120; ++step) {
+      pair.place_at(1.0 - 0.005 * step, a, b);
+      ConvexBody a_full = a, b_full = b;
+      a_full.inradius = b_full.inradius = -1.0;
+      ContactManifold pruned, full;
+      SeparatingFeature fp, ff;
+      const bool cp = collide(a, b, alert, pruned, &fp);
+      const bool cf = collide(a_full, b_full, alert, full, &ff);
+      expect_same_manifold(cf, full, cp, pruned, t, step);
+      EXPECT_TRUE(fp.kind == ff.kind && fp.i == ff.i && fp.j == ff.j && fp.face_a == ff.face_a && fp.face_b == ff.face_b)
+          << "trial " << t << " step " << step;
+      contacts += cf;
+      edge_contacts += cf && full.kind == ContactManifold::EDGE_EDGE;
+      edge_separated += ff.kind == SeparatingFeature::EDGES;
+    }
+  }
+  EXPECT_GT(contacts, 5000);
+  EXPECT_GT(edge_contacts, 100);
+  EXPECT_GT(edge_separated, 100);
+}
+
 TEST(ConvexBody, PlacedFromItsBodyFrameIsTheBodyBuiltWhereItIs)
 {
   // what the detection uses at every step (place) against building the placed shape anew
@@ -417,6 +453,7 @@ TEST(ConvexBody, PlacedFromItsBodyFrameIsTheBodyBuiltWhereItIs)
     }
     EXPECT_LT((placed.center - x).norm(), 1e-15);
     EXPECT_NEAR(placed.radius, built.radius, 1e-14);
+    EXPECT_NEAR(placed.inradius, built.inradius, 1e-13);
 
     // placed once, then moved (the same cell in the same slot at the next step): what place
     // gives there, bit for bit
@@ -437,7 +474,15 @@ TEST(ConvexBody, PlacedFromItsBodyFrameIsTheBodyBuiltWhereItIs)
     }
     EXPECT_TRUE(moved.center == fresh.center);
     EXPECT_EQ(moved.radius, fresh.radius);
+    EXPECT_EQ(moved.inradius, fresh.inradius);
   }
+}
+
+TEST(ConvexBody, TheInradiusIsTheNearestFacePlaneFromTheCenter)
+{
+  EXPECT_NEAR(convex_body(make_box(1, 2, 3), Vec3::Zero()).inradius, 0.5, 1e-15);
+  EXPECT_NEAR(convex_body(make_box(1, 2, 3), Vec3(0.1, -0.8, 0.0)).inradius, 0.2, 1e-15);
+  EXPECT_LT(convex_body(make_box(1, 1, 1), Vec3(0.7, 0.0, 0.0)).inradius, 0.0);    // outside
 }
 
 TEST(ConvexBody, DepthInIsTheDepthInsideAndALowerBoundOfTheDistanceOutside)
