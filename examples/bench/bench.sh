@@ -2,8 +2,9 @@
 # Benchmark of fix bcm/nscd, one MPI rank:
 #   - in.bench: 1,250 and 10,000 cells (grains of 10 cells under a loaded lid, 100 sweeps a step);
 #   - dense: the deposited sample of dense/in.dense (125 glued grains, 1,250 cells), alone and
-#     tiled 3 x 3 (11,250 cells) and 6 x 6 (45,000 cells), its first loading steps at tol 1e-4
-#     (dense/in.load): how time and memory grow with the sample; only if that sample exists (run
+#     tiled 3 x 3 (11,250 cells) and 6 x 6 (45,000 cells), its first 20 loading steps at tol 1e-4
+#     (dense/in.load): how time and memory grow with the sample (the same steps at every size:
+#     the first step also builds every cell's shape and bond corners); only if that sample exists (run
 #     dense/bench.sh, or in.dense alone, first; BCM_DENSE_SAMPLE names another).
 # Prints per sample and per build: cells, contact points, sweeps per step, time per step, the
 # solver's set-up per step, ns of the sweeps per contact point per sweep (all points, bond points
@@ -43,7 +44,7 @@ printf "%-10s %8s %10s %8s %10s %10s %12s %12s %14s %12s\n" build cells points s
   "ns/swept pt" "us/cell detect" "bytes/cell"
 builds=("$@")
 cases=("125 10" "1000 3")
-[ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 10")
+[ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 20")
 for case in "${cases[@]}"; do
   read -r name steps <<< "$case"
   b=0
