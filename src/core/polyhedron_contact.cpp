@@ -12,6 +12,14 @@ namespace {
 
 constexpr double BIG = std::numeric_limits<double>::max();
 
+// the work arrays are one per thread, reached through a call that is not inlined: GCC otherwise
+// looks a thread_local up again (__tls_get_addr) at every use inside the loops
+#if defined(__GNUC__)
+#define BCM_SCRATCH __attribute__((noinline))
+#else
+#define BCM_SCRATCH
+#endif
+
 // separation of b from face f of a: min over b's vertices of the signed distance to f's plane;
 // or, as soon as it is known to be below `floor`, a value below it (the callers only compare
 // it with a floor: the largest so far, or the alert distance)
@@ -106,13 +114,19 @@ inline int lowest_bit(std::uint64_t w)
 #endif
 }
 
-// the edge search's work arrays, reused from call to call (one per thread)
+// the edge search's work arrays, reused from call to call
 struct EdgeScratch {
   std::vector<char> keep_a, keep_b, used;
   std::vector<double> height;
   std::vector<int> faces_a, faces_b;
   std::vector<std::uint64_t> masks;
 };
+
+BCM_SCRATCH EdgeScratch &edge_scratch()
+{
+  thread_local EdgeScratch work;
+  return work;
+}
 
 // Which edges of a can be in a pair that separates by more than `floor`. For a pair whose arcs
 // cross, the axis u lies on the arc of a's edge i and b's edge is b's support along -u, so the
@@ -135,9 +149,10 @@ bool relevant_edges(const ConvexBody &a, const ConvexBody &b, double floor, std:
   for (int i = 0; i < ne; ++i) {
     const auto &e = a.edges[i];
     const double h = std::max(height[e.fa], height[e.fb]);
-    // h <= 0: the bound is h; h > 0: 2 h / |n1 + n2| > limit, squared, |n1 + n2|^2 = 2 (1 + n1 . n2)
-    if (h <= 0.0) keep[i] = h > limit;
-    else keep[i] = limit < 0.0 || 2.0 * h * h > limit * limit * (1.0 + a.normal[e.fa].dot(a.normal[e.fb]));
+    // the bound is h where h <= 0, and at least h where h > 0; for 0 < h <= limit, is
+    // 2 h / |n1 + n2| > limit? squared, with |n1 + n2|^2 = 2 (1 + n1 . n2)
+    if (h <= 0.0 || h > limit) keep[i] = h > limit;
+    else keep[i] = 2.0 * h * h > limit * limit * (1.0 + a.normal[e.fa].dot(a.normal[e.fb]));
     any = any || keep[i];
   }
   return any;
@@ -236,7 +251,7 @@ template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexB
 EdgeQuery best_edges(const ConvexBody &a, const ConvexBody &b, double alert, double floor)
 {
   EdgeQuery q;
-  thread_local EdgeScratch work;
+  EdgeScratch &work = edge_scratch();
   if (!relevant_edges(a, b, floor, work.keep_a, work.height) || !relevant_edges(b, a, floor, work.keep_b, work.height))
     return q;
   const std::vector<char> &keep_a = work.keep_a, &keep_b = work.keep_b;
@@ -282,6 +297,18 @@ void clip(std::vector<Vec3> &poly, const Vec3 &m, double c, std::vector<Vec3> &t
     if ((dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0)) tmp.push_back(p + (dp / (dp - dq)) * (q - p));
   }
   poly.swap(tmp);
+}
+
+// the clipping's work arrays
+struct ClipScratch {
+  std::vector<Vec3> poly, tmp;
+  std::vector<ContactPoint> points;
+};
+
+BCM_SCRATCH ClipScratch &clip_scratch()
+{
+  thread_local ClipScratch work;
+  return work;
 }
 
 }    // namespace
@@ -385,7 +412,8 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
     const double d = inc.normal[f].dot(nr);
     if (d < most) most = d, incf = f;
   }
-  thread_local std::vector<Vec3> poly, tmp;
+  ClipScratch &work = clip_scratch();
+  std::vector<Vec3> &poly = work.poly, &tmp = work.tmp;
   poly.clear();
   for (int v : inc.faces[incf]) poly.push_back(inc.vertices[v]);
   const auto &rv = ref.faces[rf];
@@ -394,7 +422,7 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
     const Vec3 side = (q - p).cross(nr);
     clip(poly, side, side.dot(p), tmp);
   }
-  thread_local std::vector<ContactPoint> pts;
+  std::vector<ContactPoint> &pts = work.points;
   pts.clear();
   for (const Vec3 &p : poly) {
     const double g = nr.dot(p) - ref.offset[rf];
@@ -434,7 +462,7 @@ bool plane_contact(const Vec3 &normal, double offset, const ConvexBody &b, doubl
 {
   m.npoints = 0;
   if (normal.dot(b.center) - offset > b.radius + alert) return false;
-  thread_local std::vector<ContactPoint> pts;
+  std::vector<ContactPoint> &pts = clip_scratch().points;
   pts.clear();
   for (const Vec3 &v : b.vertices) {
     const double g = normal.dot(v) - offset;
