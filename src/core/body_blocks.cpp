@@ -186,6 +186,10 @@ void prepare_points(std::vector<SolverContact> &points, const std::vector<Solver
                     const BodyBlocks *blocks, double regularize)
 {
   for (auto &c : points) {
+    if (blocks && blocks->solves(c)) {    // solved with its block: neither swept nor measured
+      c.W.setZero(), c.Winv.setZero();
+      continue;
+    }
     const SolverBody &a = bodies[c.a], &b = bodies[c.b];
     const Mat3 own = delassus(c.frame, body_response(a.inv_mass, a.inv_inertia, c.ra),
                               body_response(b.inv_mass, b.inv_inertia, c.rb));

@@ -63,8 +63,8 @@ class BodyBlocks {
 };
 
 // the Delassus blocks of all points and their inverses: through the blocks for points touching
-// one; (W + C)^-1 for an elastic point swept on its own; `regularize` adds regularize tr(W)/3 to
-// the W of rigid bond points (TRESCA, MOHR, GLUED)
+// one; (W + C)^-1 for an elastic point swept on its own (zero for one its block solves);
+// `regularize` adds regularize tr(W)/3 to the W of rigid bond points (TRESCA, MOHR, GLUED)
 void prepare_points(std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies,
                     const BodyBlocks *blocks, double regularize = 0.0);
 
