@@ -232,10 +232,10 @@ template <int NW> EdgeQuery best_edges_masked(const ConvexBody &a, const ConvexB
     const Word *adc_pos = a_pos + ea.fa * NW, *adc_neg = a_neg + ea.fa * NW;
     const Word *bdc_pos = a_pos + ea.fb * NW, *bdc_neg = a_neg + ea.fb * NW;
     for (int w = 0; w < NW; ++w) {
-      // cba dba < 0, adc bdc < 0 and cba bdc > 0 (arcs_cross)
+      // cba dba < 0, adc bdc < 0 and cba bdc > 0 (arcs_cross); c and d hold kept edges only
       Word pass = ((c_pos[w] & d_neg[w]) | (c_neg[w] & d_pos[w])) &
           ((adc_pos[w] & bdc_neg[w]) | (adc_neg[w] & bdc_pos[w])) & ((c_pos[w] & bdc_pos[w]) | (c_neg[w] & bdc_neg[w]));
-      for (pass &= kept_b[w]; pass; pass &= pass - 1) {
+      for (; pass; pass &= pass - 1) {
         const int j = 64 * w + lowest_bit(pass);
         if (!edge_axis(a, i, b, j, axis, s)) continue;
         if (s > q.sep) q.sep = s, q.ea = i, q.eb = j, q.axis = axis;
