@@ -22,7 +22,16 @@ def read_csv(path):
     with open(path) as f:
         lines = [l.strip() for l in f if l.strip() and not l.startswith("#")]
     names = lines[0].split(",")
-    rows = [[float(x) for x in l.split(",")] for l in lines[1:]]
+    # a run that goes on from a restart file appends its header again and repeats the row of
+    # its first step: keep the first row of each step
+    rows, steps = [], set()
+    for l in lines[1:]:
+        if l == lines[0]:
+            continue
+        r = [float(x) for x in l.split(",")]
+        if r[0] not in steps:
+            steps.add(r[0])
+            rows.append(r)
     return {n: [r[k] for r in rows] for k, n in enumerate(names)}
 
 
