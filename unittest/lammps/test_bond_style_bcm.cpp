@@ -398,6 +398,46 @@ TEST_F(BondBCMTest, CompactionExampleWritesWhatItsComputesGive)
   near(eq("c_frag[4]"), eq("mass(all)") / 2650.0, "V_s");
 }
 
+// examples/compaction/in.compaction shrunk as above, with restart files in stage 3: a run that
+// goes on from the one at step 20 ends where the uninterrupted run ends. On 1 rank only: the
+// cuts between ranks are not in a restart file, so on 2 ranks the run that goes on takes
+// another path within the tolerance
+TEST_F(BondBCMTest, CompactionExampleGoesOnFromItsRestartFileAsTheRunDid)
+{
+  if (nprocs > 1) GTEST_SKIP() << "the cuts between ranks are not in a restart file";
+  const std::string out = prefix + "compaction_resume";
+  const std::string vars = "variable N index 8\nvariable assemble index 200\nvariable load index 40\n"
+                           "variable every index 10\nvariable restart index 20\nvariable out index " + out + "\n";
+  run(vars + "include " BCM_EXAMPLES_DIR "/compaction/in.compaction");
+  ASSERT_EQ(eq("step"), 40.0);
+  const double lid = eq("f_nscd[24]"), force = eq("f_nscd[26]"), ke = eq("c_ke"), br = eq("c_frag[3]");
+  const double lost_t = eq("c_cb[3]"), lost_s = eq("c_cb[4]"), dissipated = eq("f_nscd[30]");
+  const double target = eq("v_ramp");    // the wall's stress: the ramp goes on where it was
+  const double eps = eq("v_eps"), e = eq("v_e");    // from the walls of the start of stage 3
+  // index variables outlive clear: the file to go on from replaces "none"
+  run("clear\nvariable resume delete\nvariable resume index " + out + "/stage3.a.restart\n" + vars +
+      "include " BCM_EXAMPLES_DIR "/compaction/in.compaction");
+  EXPECT_EQ(eq("step"), 40.0);
+  EXPECT_DOUBLE_EQ(eq("v_ramp"), target);
+  EXPECT_NEAR(eq("v_eps"), eps, 1e-9 * eps);
+  EXPECT_NEAR(eq("v_e"), e, 1e-12 * e);
+  EXPECT_NEAR(eq("f_nscd[24]"), lid, 1e-12 * lid);
+  EXPECT_NEAR(eq("f_nscd[26]"), force, 1e-9 * std::fabs(force) + 1e-15);
+  EXPECT_NEAR(eq("c_ke"), ke, 1e-9 * ke + 1e-30);
+  EXPECT_NEAR(eq("f_nscd[30]"), dissipated, 1e-9 * std::fabs(dissipated) + 1e-30);
+  EXPECT_EQ(eq("c_frag[3]"), br);
+  EXPECT_EQ(eq("c_cb[3]"), lost_t);
+  EXPECT_EQ(eq("c_cb[4]"), lost_s);
+  // the CSV has the first run's rows to step 40, then the header and the rows from step 20 on
+  std::ifstream csv(out + "/compaction.csv");
+  int headers = 0, rows = 0;
+  for (std::string line; std::getline(csv, line);)
+    if (line.rfind("step,", 0) == 0) headers++;
+    else if (!line.empty()) rows++;
+  EXPECT_EQ(headers, 2);
+  EXPECT_EQ(rows, 5 + 3);
+}
+
 TEST_F(BondBCMTest, Errors)
 {
   if (nprocs > 1) GTEST_SKIP() << "error tests run on one rank";
