@@ -6,6 +6,7 @@
 #include "compute_bcm_fragments.h"
 
 #include "atom.h"
+#include "bcm_allgather.h"
 #include "body_bcm_cell.h"
 #include "comm.h"
 #include "error.h"
@@ -18,24 +19,6 @@
 #include <map>
 
 using namespace LAMMPS_NS;
-
-namespace {
-
-// every rank's `mine`, on all ranks, in rank order
-std::vector<double> allgather(const std::vector<double> &mine, MPI_Comm world)
-{
-  int nprocs;
-  MPI_Comm_size(world, &nprocs);
-  int n = int(mine.size());
-  std::vector<int> counts(nprocs), offsets(nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
-  std::vector<double> all(std::size_t(offsets[nprocs - 1] + counts[nprocs - 1]));
-  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, world);
-  return all;
-}
-
-}    // namespace
 
 ComputeBCMFragments::ComputeBCMFragments(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), alpha(2.6), nmax(0), fragment_id(nullptr)
@@ -87,7 +70,7 @@ void ComputeBCMFragments::label()
       for (int k = 0; k < atom->num_bond[i]; k++)
         if (atom->bond_type[i][k] > 0) links.insert(links.end(), {double(atom->tag[i]), double(atom->bond_atom[i][k])});
   }
-  const std::vector<double> all = allgather(mine, world), all_links = allgather(links, world);
+  const std::vector<double> all = bcm_allgather(mine, world), all_links = bcm_allgather(links, world);
   const int n = int(all.size() / 3);
   std::vector<int> by_tag(n);
   for (int k = 0; k < n; k++) by_tag[k] = k;

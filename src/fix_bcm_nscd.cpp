@@ -288,6 +288,7 @@ void FixBCMNSCD::post_force(int)
   // solution, and its failures would be arbitrary
   if (bond && res.converged) break_bonds();
   store_history();
+  if (touching_wanted) collect_touching_grains();
 
   const double t2 = platform::walltime();
   time_detect += t1 - t0;
@@ -460,6 +461,27 @@ void FixBCMNSCD::store_history()
     const int own = point_info[k].owner;
     history->add(own, point_info[k].partner, body_point(own, c), c.frame.transpose() * c.r / h);
   }
+}
+
+// contact points (not bond points) between cells of two grains that carry a compressive
+// impulse; cells of one grain pressed together do not count
+void FixBCMNSCD::collect_touching_grains()
+{
+  touching.clear();
+  const tagint *molecule = atom->molecule;
+  if (!molecule) return;
+  for (std::size_t k = 0; k < contacts.size(); k++) {
+    const auto &c = contacts[k];
+    if (c.law != bcm::SolverContact::COULOMB || c.r[2] <= 0.0 || point_info[k].partner <= 0) continue;
+    const int other = atom->map(point_info[k].partner);
+    if (other < 0) continue;
+    tagint g1 = molecule[point_info[k].owner], g2 = molecule[other];
+    if (g1 == g2) continue;
+    if (g1 > g2) std::swap(g1, g2);
+    touching.emplace_back(g1, g2);
+  }
+  std::sort(touching.begin(), touching.end());
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
 }
 
 void FixBCMNSCD::final_integrate()

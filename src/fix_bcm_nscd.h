@@ -59,6 +59,11 @@ class FixBCMNSCD : public Fix {
   double memory_usage() override;
   int modify_param(int, char **) override;
 
+  // the pairs of grains (molecule IDs, lower first, each once) that this rank's contact points
+  // press together at the last step; collected from the next step on once asked for
+  void request_touching_grains() { touching_wanted = true; }
+  const std::vector<std::pair<tagint, tagint>> &touching_grains() const { return touching; }
+
  private:
   bool solver_keyword(const std::string &key, const std::function<const char *()> &value);
   struct Settings {
@@ -167,6 +172,9 @@ class FixBCMNSCD : public Fix {
   void store_velocities();
   void break_bonds();
   void store_history();
+  bool touching_wanted = false;
+  std::vector<std::pair<tagint, tagint>> touching;
+  void collect_touching_grains();
   double mu_of(int itype, int jtype) const { return mu_type[itype][jtype]; }
 };
 

@@ -9,6 +9,7 @@
 #include "lammps.h"
 #include "modify.h"
 #include "fix.h"
+#include "compute.h"
 #include "variable.h"
 
 #include "core/primitives.h"
@@ -33,6 +34,7 @@ namespace {
 
 struct Box {
   double x, y, z;    // centre
+  int grain = 0;     // molecule ID; 0: one grain per cube
 };
 
 // axis-aligned unit cubes (edge 1, density 1: mass 1) at the given centres
@@ -43,7 +45,8 @@ void write_cubes(const std::string &file, const std::vector<Box> &cubes, double 
       << -L << " " << L << " xlo xhi\n" << -L << " " << L << " ylo yhi\n" << -1.0 << " " << H << " zlo zhi\n\n"
       << "Masses\n\n1 1.0\n\nAtoms # hybrid\n\n";
   for (std::size_t i = 0; i < cubes.size(); ++i)
-    out << fmt::format("{} 1 {:.17g} {:.17g} {:.17g} 1 1.0 {}\n", i + 1, cubes[i].x, cubes[i].y, cubes[i].z, i + 1);
+    out << fmt::format("{} 1 {:.17g} {:.17g} {:.17g} 1 1.0 {}\n", i + 1, cubes[i].x, cubes[i].y, cubes[i].z,
+                       cubes[i].grain > 0 ? cubes[i].grain : int(i + 1));
   out << "\nBodies\n\n";
   const bcm::Polyhedron c = bcm::make_box(1, 1, 1);
   int nint = 2 + int(c.faces.size());
@@ -449,6 +452,30 @@ TEST_F(FixNSCDTest, FixModifyChangesTheSolverBetweenRunsAsARestartWould)
 
 // ---- bad input ------------------------------------------------------------------------------
 
+// compute bcm/coordination: pairs of grains pressed together by contact points, each once. Grain
+// 1 is two cubes side by side under grain 2, on two ranks split between them (both ranks see
+// the pair 1-2); grain 4 stands on grain 3; grain 5 touches only the floor; a cube of grain 1
+// pressing the other does not count
+TEST_F(FixNSCDTest, CoordinationCountsEachPairOfGrainsInContactOnce)
+{
+  const std::string file = prefix + "grains.data";
+  if (me == 0)
+    write_cubes(file, {{-0.5, 0.0, 0.5, 1}, {0.5, 0.0, 0.5, 1}, {0.0, 0.0, 1.5, 2}, {3.0, 0.0, 0.5, 3},
+                       {3.0, 0.0, 1.5, 4}, {-3.0, 0.0, 0.5, 5}}, 4.0, 12.0);
+  MPI_Barrier(MPI_COMM_WORLD);
+  run(style + "processors * 1 1\nread_data " + file +
+      "\nfix g all gravity 1.0 vector 0 0 -1\nfix nscd all bcm/nscd wall zlo fixed 0.0 tol 1e-8\n"
+      "compute z all bcm/coordination\ntimestep 0.01\nrun 50 post no");
+  auto owned = [&](tagint id) { return lmp->atom->map(id) >= 0 && lmp->atom->map(id) < lmp->atom->nlocal; };
+  if (nprocs == 2) EXPECT_NE(owned(1), owned(2));    // grain 1's cells on two ranks
+  Compute *z = lmp->modify->get_compute_by_id("z");
+  z->compute_vector();
+  EXPECT_EQ(z->vector[0], 5.0);    // grains
+  EXPECT_EQ(z->vector[1], 2.0);    // pairs in contact: 1-2 and 3-4
+  EXPECT_DOUBLE_EQ(z->vector[2], 0.8);
+  EXPECT_EQ(z->vector[3], 1.0);    // grain 5
+}
+
 TEST_F(FixNSCDTest, Errors)
 {
   if (nprocs > 1) GTEST_SKIP() << "error tests run on one rank";
@@ -478,4 +505,9 @@ TEST_F(FixNSCDTest, Errors)
   command("unfix g");
   command("comm_modify vel no");
   TEST_FAILURE(".*requires ghost velocities.*", command("run 0 post no"););
+  command("comm_modify vel yes");
+  TEST_FAILURE(".*Illegal compute bcm/coordination command.*", command("compute z all bcm/coordination 1"););
+  command("unfix nscd");
+  command("compute z all bcm/coordination");
+  TEST_FAILURE(".*Compute bcm/coordination requires fix bcm/nscd.*", command("run 0 post no"););
 }

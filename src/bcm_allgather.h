@@ -1,0 +1,31 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BCM package for LAMMPS: the 3D bonded-cell method.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_BCM_ALLGATHER_H
+#define LMP_BCM_ALLGATHER_H
+
+#include <mpi.h>
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+// every rank's `mine`, on all ranks, in rank order (the computes' global reductions)
+inline std::vector<double> bcm_allgather(const std::vector<double> &mine, MPI_Comm world)
+{
+  int nprocs;
+  MPI_Comm_size(world, &nprocs);
+  int n = int(mine.size());
+  std::vector<int> counts(nprocs), offsets(nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
+  std::vector<double> all(std::size_t(offsets[nprocs - 1] + counts[nprocs - 1]));
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, world);
+  return all;
+}
+
+}    // namespace LAMMPS_NS
+
+#endif
