@@ -4,7 +4,7 @@
 #   examples/grains     create_grains: 1 grain and 20 grains as VTK files and PNG pictures
 #   examples/diametral  one grain of 10 bonded cells crushed between plates: force.txt,
 #                       force.png (plate force and lost bonds vs time), fragments.*.vtk
-#   examples/compaction the paper's uniaxial compaction on 27 grains of 10 cells (minutes on
+#   examples/compaction the paper's uniaxial compaction on 64 grains of 10 cells (minutes on
 #                       2 cores, see the README): out/compaction.csv, the paper's Figs 2-6 as
 #                       PNG, cells.*.vtk
 set -euo pipefail

@@ -143,6 +143,9 @@ def main(folders):
               f"{r['sigma_h_over_eta'][-1]:.3f}), eps_h {r['eps_h'][-1]:.4f}, e {r['e'][-1]:.4f} (from "
               f"{r['e'][0]:.4f}), B_r {r['B_r'][-1]:.4f}, l_t/N_b0 {r['lt_over_Nb0'][-1]:.4f}, l_s/N_b0 "
               f"{r['ls_over_Nb0'][-1]:.4f}, fragments {int(r['fragments'][-1])}"
+              # row 0 is written before the loading's first step: no contact solved yet
+              + (f", coordination {r['coordination'][min(1, len(r['step']) - 1)]:.2f} -> {r['coordination'][-1]:.2f}"
+                 if "coordination" in r else "")
               + (f", largest inertial number while the wall carries more than 0.01 eta {max(loaded):.2e}"
                  if loaded else "")
               # the rows are every `every` steps: the first loss and the sweeps are those sampled

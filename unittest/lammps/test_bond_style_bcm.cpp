@@ -373,7 +373,7 @@ TEST_F(BondBCMTest, CompactionExampleWritesWhatItsComputesGive)
   std::vector<double> row;
   std::stringstream ss(last);
   for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
-  ASSERT_EQ(row.size(), 15u) << title;
+  ASSERT_EQ(row.size(), 19u) << title;
   EXPECT_EQ(row[0], eq("step"));
   EXPECT_EQ(row[0], 40.0);    // stage 3 counts from 0
   const double rel = 1e-6;    // the CSV's %.6e
@@ -389,11 +389,16 @@ TEST_F(BondBCMTest, CompactionExampleWritesWhatItsComputesGive)
   near(row[7], eq("c_cb[5]"), "l_t / N_b0");
   near(row[8], eq("c_cb[6]"), "l_s / N_b0");
   EXPECT_EQ(row[9], eq("c_frag[1]"));
-  near(row[10], eq("c_ke"), "kinetic");
-  near(row[11], eq("f_nscd[32]"), "elastic");
-  near(row[12], eq("f_nscd[30]"), "dissipated");
-  EXPECT_EQ(row[13], eq("f_nscd[1]"));
-  EXPECT_GT(row[14], 0.0);
+  near(row[10], eq("c_coord[3]"), "coordination");
+  EXPECT_GT(row[10], 0.0);    // the walls press the 8 grains together
+  near(row[11], eq("c_ke"), "kinetic");
+  near(row[12], eq("f_nscd[32]"), "elastic");
+  near(row[13], eq("f_nscd[30]"), "dissipated");
+  near(row[14], eq("f_nscd[28]"), "work of the external forces");
+  near(row[15], eq("f_nscd[29]"), "work of the walls");
+  near(row[16], eq("f_nscd[33]"), "released by broken bonds");
+  EXPECT_EQ(row[17], eq("f_nscd[1]"));
+  EXPECT_GT(row[18], 0.0);
   // the cells' volume is conserved: V_s = mass / density, as made
   near(eq("c_frag[4]"), eq("mass(all)") / 2650.0, "V_s");
 }
