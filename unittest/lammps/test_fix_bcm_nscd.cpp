@@ -450,8 +450,6 @@ TEST_F(FixNSCDTest, FixModifyChangesTheSolverBetweenRunsAsARestartWould)
   EXPECT_GT(changed, 1e-9);
 }
 
-// ---- bad input ------------------------------------------------------------------------------
-
 // compute bcm/coordination: pairs of grains pressed together by contact points, each once. Grain
 // 1 is two cubes side by side under grain 2, on two ranks split between them (both ranks see
 // the pair 1-2); grain 4 stands on grain 3; grain 5 touches only the floor; a cube of grain 1
@@ -475,6 +473,8 @@ TEST_F(FixNSCDTest, CoordinationCountsEachPairOfGrainsInContactOnce)
   EXPECT_DOUBLE_EQ(z->vector[2], 0.8);
   EXPECT_EQ(z->vector[3], 1.0);    // grain 5
 }
+
+// ---- bad input ------------------------------------------------------------------------------
 
 TEST_F(FixNSCDTest, Errors)
 {
