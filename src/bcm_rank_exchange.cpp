@@ -26,13 +26,28 @@ BCMRankExchange::BCMRankExchange(LAMMPS *lmp_, Fix *fix_, BCMWalls &walls_) :
 {
 }
 
+// the colours of ranks: the parities of a rank's place in the grid of ranks along the dimensions
+// the grid divides, so that ranks side by side, edge to edge or corner to corner differ (a tiled
+// layout has no grid: one colour, and the steps whose ranks share cells are Jacobi)
+static void rank_colors(const Comm *comm, int &ncolors, int &color)
+{
+  ncolors = 1, color = 0;
+  if (comm->layout == Comm::LAYOUT_TILED) return;
+  for (int d = 0; d < 3; d++)
+    if (comm->procgrid[d] > 1) {
+      color += (comm->myloc[d] % 2) * ncolors;
+      ncolors *= 2;
+    }
+}
+
 void BCMRankExchange::attach(std::vector<bcm::SolverBody> *b, const std::vector<Mat3> *im,
                              const std::vector<Mat3> *ii)
 {
   bodies = b, inv_mass = im, inv_inertia = ii;
   const std::size_t nall = lmp->atom->nlocal + lmp->atom->nghost;
+  rank_colors(lmp->comm, ncolors, rank_color);
   mult.assign(nall, 0.0);
-  users.assign(nall, 0.0);
+  users.assign(nall * ncolors, 0.0);
   vstart.assign(bodies->size(), Vec3::Zero());
   wstart.assign(bodies->size(), Vec3::Zero());
   dv.assign(nall, Vec3::Zero());
@@ -59,18 +74,40 @@ void BCMRankExchange::split_masses(const std::vector<bcm::SolverContact> &contac
     if (c.a < nall) mult[c.a] = 1.0;
     mult[c.b] = 1.0;
   }
-  for (int i = 0; i < nall; i++) users[i] = i < nlocal ? 0.0 : mult[i];
-  mode = MULTIPLICITY;
+  // the copies touching each cell, per colour of their ranks, summed at the owner
+  for (int i = 0; i < nall; i++) users[std::size_t(i) * ncolors + rank_color] = mult[i];
+  mode = USERS;
   lmp->comm->reverse_comm(fix);
-  for (int i = 0; i < nlocal; i++) mult[i] += users[i];
+  // Gauss-Seidel needs every cell touched by one copy of each colour at most
+  int clash = 0, clash_any = 0;
+  for (int i = 0; i < nlocal; i++) {
+    mult[i] = 0.0;
+    for (int k = 0; k < ncolors; k++) {
+      const double u = users[std::size_t(i) * ncolors + k];
+      mult[i] += u;
+      clash |= u > 1.0;
+    }
+  }
+  mode = MULTIPLICITY;
   lmp->comm->forward_comm(fix);
+  MPI_Allreduce(&clash, &clash_any, 1, MPI_INT, MPI_MAX, lmp->world);
+  gs_step = gauss_seidel_wanted && !alone && !clash_any;
+  nphases = gs_step ? ncolors : 1;
+  own = gs_step ? rank_color : 0;
+
   const std::vector<double> wall_mult = walls.multiplicity(contacts, nall);
   auto &b = *bodies;
   for (int i = 0; i < int(b.size()); i++) {
-    const double m = i < nall ? std::max(1.0, mult[i]) : std::max(1.0, wall_mult[i - nall]);
+    const double m = i < nall ? (gs_step ? 1.0 : std::max(1.0, mult[i])) : std::max(1.0, wall_mult[i - nall]);
     b[i].inv_mass = m * (*inv_mass)[i];
     b[i].inv_inertia = m * (*inv_inertia)[i];
   }
+}
+
+bool BCMRankExchange::shared(const bcm::SolverContact &c) const
+{
+  const int nall = int(mult.size());
+  return (c.a < nall && mult[c.a] > 1.0) || mult[c.b] > 1.0;
 }
 
 void BCMRankExchange::begin_sweep(std::vector<bcm::SolverBody> &b)
@@ -97,6 +134,10 @@ void BCMRankExchange::end_sweep(std::vector<bcm::SolverBody> &b)
     walls.sum_impulses(nall, b, *inv_mass);
     return;
   }
+  if (gauss_seidel()) {
+    add_changes(b);
+    return;
+  }
   for (int i = 0; i < nall; i++) {
     if (in_block[i]) dv[i] = b[i].v - vstart[i], dw[i] = b[i].w - wstart[i];
     else dv[i] = b[i].dp, dw[i] = b[i].dl;
@@ -115,6 +156,38 @@ void BCMRankExchange::end_sweep(std::vector<bcm::SolverBody> &b)
   }
   share_velocities();
   walls.sum_impulses(nall, b, *inv_mass);
+}
+
+// Gauss-Seidel between ranks: in a phase at most one copy of a cell has moved it (the colours
+// separate the ranks sharing it), so the sum of the copies' changes is that copy's
+void BCMRankExchange::add_changes(std::vector<bcm::SolverBody> &b)
+{
+  const int nlocal = lmp->atom->nlocal, nall = nlocal + lmp->atom->nghost;
+  for (int i = 0; i < nall; i++) dv[i] = b[i].v - vstart[i], dw[i] = b[i].w - wstart[i];
+  mode = CHANGE;
+  lmp->comm->reverse_comm(fix);
+  for (int i = 0; i < nlocal; i++) {
+    if (mult[i] == 0.0) continue;
+    b[i].v = vstart[i] + dv[i];
+    b[i].w = wstart[i] + dw[i];
+  }
+  share_velocities();
+  walls.sum_impulses(nall, b, *inv_mass);
+}
+
+void BCMRankExchange::end_phase(std::vector<bcm::SolverBody> &b)
+{
+  add_changes(b);
+  begin_sweep(b);
+}
+
+// every rank holding a block has settled its copy the same way, and the owner of each of its
+// cells holds it: the owners' velocities are the ones to go on from
+void BCMRankExchange::settled(std::vector<bcm::SolverBody> &b)
+{
+  if (!gauss_seidel()) return;
+  share_velocities();
+  begin_sweep(b);
 }
 
 void BCMRankExchange::sum(double *values, int n)
@@ -155,8 +228,8 @@ int BCMRankExchange::pack_reverse(int n, int first, double *buf) const
 {
   int m = 0;
   for (int i = first; i < first + n; i++) {
-    if (mode == MULTIPLICITY) {
-      buf[m++] = users[i];
+    if (mode == USERS) {
+      for (int k = 0; k < ncolors; k++) buf[m++] = users[std::size_t(i) * ncolors + k];
       continue;
     }
     for (int d = 0; d < 3; d++) buf[m++] = dv[i][d];
@@ -170,8 +243,8 @@ void BCMRankExchange::unpack_reverse(int n, int *list, double *buf)
   int m = 0;
   for (int k = 0; k < n; k++) {
     const int j = list[k];
-    if (mode == MULTIPLICITY) {
-      users[j] += buf[m++];
+    if (mode == USERS) {
+      for (int q = 0; q < ncolors; q++) users[std::size_t(j) * ncolors + q] += buf[m++];
       continue;
     }
     for (int d = 0; d < 3; d++) dv[j][d] += buf[m++];

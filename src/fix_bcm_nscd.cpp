@@ -119,7 +119,7 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
 }
 
-// a keyword of the NLGS (tol, sweeps, check, relax, stall, groups, order, seed), from the fix
+// a keyword of the NLGS (tol, sweeps, check, relax, stall, groups, order, ranks, seed), from the fix
 // command or from fix_modify; false if `key` is none of them
 bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<const char *()> &value)
 {
@@ -151,6 +151,11 @@ bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<cons
     else if (v == "random") o.order = bcm::SweepOrder::random;
     else if (v == "random/cell") o.order = bcm::SweepOrder::random_cells;
     else error->all(FLERR, "Fix bcm/nscd order must be forward, alternate, random or random/cell, got {}", v);
+  } else if (key == "ranks") {
+    const std::string v = value();
+    if (v == "gauss-seidel") settings.gauss_seidel = true;
+    else if (v == "jacobi") settings.gauss_seidel = false;
+    else error->all(FLERR, "Fix bcm/nscd ranks must be gauss-seidel or jacobi, got {}", v);
   } else if (key == "seed") {
     settings.seed = utils::inumeric(FLERR, value(), false, lmp);
     if (settings.seed <= 0) error->all(FLERR, "Fix bcm/nscd seed must be positive, got {}", settings.seed);
@@ -294,6 +299,7 @@ void FixBCMNSCD::post_force(int)
   time_detect += t1 - t0;
   time_solve += t2 - t1;
   nsteps++;
+  gauss_seidel_steps += comm->nprocs > 1 && exchange->gauss_seidel();
   total_sweeps += res.sweeps;
   total_point_sweeps += bigint(res.sweeps) * last_points;
   total_swept_sweeps += bigint(res.sweeps) * last_swept;
@@ -357,10 +363,12 @@ bcm::NlgsResult FixBCMNSCD::solve()
 {
   const int nall = atom->nlocal + atom->nghost;
   const tagint *tag = atom->tag;
+  exchange->prefer_gauss_seidel(settings.gauss_seidel);
   exchange->split_masses(contacts);
-  // a block's copy on each of k ranks has 1/k of its stiffness as of its mass
-  for (auto &c : contacts)
-    if (c.law == bcm::SolverContact::ELASTIC) c.compliance *= exchange->multiplicity(c.b);
+  // Jacobi between ranks: a block's copy on each of k ranks has 1/k of its stiffness as of its mass
+  if (!exchange->gauss_seidel())
+    for (auto &c : contacts)
+      if (c.law == bcm::SolverContact::ELASTIC) c.compliance *= exchange->multiplicity(c.b);
 
   blocks.build(contacts, bodies);
   exchange->set_blocks(blocks);
@@ -373,8 +381,10 @@ bcm::NlgsResult FixBCMNSCD::solve()
     const auto &c = contacts[k];
     keys[k] = {c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1), tag[c.b]};
   }
-  std::vector<int> order(contacts.size());
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> order;
+  order.reserve(contacts.size());
+  for (int k = 0; k < int(contacts.size()); k++)
+    if (copy_share(contacts[k]) > 0.0) order.push_back(k);
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return keys[x] < keys[y]; });
 
   bcm::apply_warm_start(contacts, bodies, *exchange, &blocks);
@@ -382,11 +392,14 @@ bcm::NlgsResult FixBCMNSCD::solve()
   double gmin = 0.0;    // deepest interpenetration at the detection configuration
   for (const auto &p : point_info) gmin = std::min(gmin, p.gap);
   MPI_Allreduce(&gmin, &last_min_gap, 1, MPI_DOUBLE, MPI_MIN, world);
-  bigint npoints[2] = {bigint(contacts.size()), 0}, npoints_all[2];
-  for (const auto &c : contacts) npoints[1] += !blocks.solves(c);
-  MPI_Allreduce(npoints, npoints_all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  // all points, the swept ones, and those on cells that several ranks touch
+  bigint npoints[3] = {bigint(contacts.size()), 0, 0}, npoints_all[3];
+  for (const auto &c : contacts) npoints[1] += !blocks.solves(c), npoints[2] += exchange->shared(c);
+  MPI_Allreduce(npoints, npoints_all, 3, MPI_LMP_BIGINT, MPI_SUM, world);
   last_points = int(npoints_all[0]);
   last_swept = npoints_all[1];
+  total_shared_points += npoints_all[2];
+  total_all_points += npoints_all[0];
 
   bcm::NlgsOptions opt = settings.nlgs;
   opt.seed = std::uint64_t(settings.seed) * 1000003ULL + std::uint64_t(comm->me);
@@ -420,8 +433,8 @@ void FixBCMNSCD::break_bonds()
   std::vector<char> capped(bond_info.size(), 0);
   for (const auto &c : contacts) {
     if (c.bond < 0) continue;
-    // an elastic point's copy on k ranks carries 1/k of the force
-    const double k = c.law == bcm::SolverContact::ELASTIC ? exchange->multiplicity(c.b) : 1.0;
+    // Jacobi between ranks: an elastic point's copy on k ranks carries 1/k of the force
+    const double k = c.law == bcm::SolverContact::ELASTIC && !exchange->gauss_seidel() ? exchange->multiplicity(c.b) : 1.0;
     force[c.bond] += k * c.frame.transpose() * c.r / h;
     capped[c.bond] |= c.capped;
     stored[c.bond] += k * bcm::stored_energy(c);
@@ -447,6 +460,17 @@ void FixBCMNSCD::break_bonds()
     energy.released += released_all;
     energy.elastic -= released_all;
   }
+}
+
+// Jacobi between ranks, each copy of an elastic point carries its share of the force (1/k of
+// the stiffness); Gauss-Seidel, every copy in a block has the whole force (the k copies' sum
+// counts it k times), and of a point outside a block only the copy of the rank that decides
+// the bond is swept (two would apply it twice)
+double FixBCMNSCD::copy_share(const bcm::SolverContact &c) const
+{
+  if (c.law != bcm::SolverContact::ELASTIC || !exchange->gauss_seidel()) return 1.0;
+  if (blocks.solves(c)) return 1.0 / exchange->multiplicity(c.b);
+  return bond_info[c.bond].decided ? 1.0 : 0.0;
 }
 
 // the force of every point, kept by the cell owning the contact
@@ -514,10 +538,14 @@ void FixBCMNSCD::post_run()
   const double per_cell = total_cells > 0 ? 1e6 * time_detect / double(total_cells) : 0.0;
   utils::logmesg(lmp,
                  "Fix bcm/nscd {}: {} steps, {:.1f} sweeps per step, {} not converged, {} relaxed after a stall; "
-                 "time per step {:.4g} s "
+                 "{}time per step {:.4g} s "
                  "(detection {:.3g} us per cell, solve set-up {:.3g} s per step, sweeps {:.3g} ns per contact point per sweep, "
                  "{:.3g} per swept point); memory {:.0f} bytes per cell\n",
-                 id, nsteps, double(total_sweeps) / nsteps, own_nonconverged, stalled, (time_detect + time_solve) / nsteps,
+                 id, nsteps, double(total_sweeps) / nsteps, own_nonconverged, stalled,
+                 comm->nprocs > 1 ? fmt::format("{} Gauss-Seidel between ranks, {:.1f}% of the points on cells several ranks touch; ",
+                                                gauss_seidel_steps, total_all_points > 0 ? 100.0 * double(total_shared_points) / double(total_all_points) : 0.0)
+                                  : "",
+                 (time_detect + time_solve) / nsteps,
                  per_cell, (time_solve - time_sweeps) / nsteps, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
 }
 

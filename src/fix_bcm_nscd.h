@@ -72,6 +72,7 @@ class FixBCMNSCD : public Fix {
     double mu = 0.4;              // cell-cell friction unless mu/pair says otherwise
     double regularize = 0.05;     // proximal term of rigid bond points within the sweeps, relative to W
     int seed = 12345;
+    bool gauss_seidel = true;     // between ranks (ranks gauss-seidel), else Jacobi
     bcm::NlgsOptions nlgs;
   } settings;
   std::vector<std::vector<double>> mu_type;    // per type pair, [1..ntypes]
@@ -155,6 +156,8 @@ class FixBCMNSCD : public Fix {
   // nonconverged goes on from a restart (output 5); own_nonconverged, in the run summary, is
   // over this fix's steps only, as nsteps is
   bigint nonconverged, own_nonconverged, stalled, nsteps;
+  bigint gauss_seidel_steps = 0;    // on several ranks: the steps Gauss-Seidel between them
+  bigint total_shared_points = 0, total_all_points = 0;    // points on shared cells, all points
   bigint total_sweeps, total_point_sweeps, total_swept_sweeps, last_swept, total_cells;
   double time_detect, time_solve, time_sweeps;    // time_sweeps: inside nlgs_solve, part of time_solve
   int warnings;
@@ -171,6 +174,8 @@ class FixBCMNSCD : public Fix {
   bcm::NlgsResult solve();
   void store_velocities();
   void break_bonds();
+  // the share of an elastic bond point's impulse and energy that this rank's copy stands for
+  double copy_share(const bcm::SolverContact &c) const;
   void store_history();
   bool touching_wanted = false;
   std::vector<std::pair<tagint, tagint>> touching;

@@ -73,9 +73,10 @@ void FixBCMNSCD::energy_end()
     const Vec3 va = 0.5 * (v_start[c.a] + bodies[c.a].v), wa = 0.5 * (w_start[c.a] + bodies[c.a].w);
     const Vec3 vb = 0.5 * (v_start[c.b] + bodies[c.b].v), wb = 0.5 * (w_start[c.b] + bodies[c.b].w);
     const Vec3 u = c.frame * ((vb + wb.cross(c.rb)) - (va + wa.cross(c.ra)));
-    e[4] += c.r.dot(u);
-    e[5] += bcm::stored_energy(c);
-    if (c.law == bcm::SolverContact::ELASTIC) e[6] += 0.5 * c.bias.dot(c.bias.cwiseQuotient(c.compliance));
+    const double share = copy_share(c);    // of an elastic point held by several ranks
+    e[4] += share * c.r.dot(u);
+    e[5] += share * bcm::stored_energy(c);
+    if (c.law == bcm::SolverContact::ELASTIC) e[6] += share * 0.5 * c.bias.dot(c.bias.cwiseQuotient(c.compliance));
     // a wall that moves by its prescribed velocity works on the cell it pushes
     if (wall && (*walls)[c.a - nall].style != BCMWalls::STRESS) e[3] += va.dot(c.frame.transpose() * c.r);
   }

@@ -27,6 +27,7 @@ class ContactGroups {
              const std::vector<SolverBody> &bodies, const BodyBlocks *blocks);
 
   int ngroups() const { return int(groups.size()); }
+  const std::vector<int> &points_of(int g) const { return groups[g].points; }
 
   // the groups in the order of their first point in `point_order`
   void order(const std::vector<int> &point_order, std::vector<int> &group_order) const;

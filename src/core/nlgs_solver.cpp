@@ -5,6 +5,7 @@
 #include "core/contact_groups.h"
 #include "core/random.h"
 
+#include <algorithm>
 #include <limits>
 #include <numeric>
 #include <utility>
@@ -16,9 +17,42 @@ void apply_warm_start(std::vector<SolverContact> &contacts, std::vector<SolverBo
 {
   exchange.begin_sweep(bodies);
   if (blocks) blocks->settle(contacts, bodies);
+  exchange.settled(bodies);
   for (const auto &c : contacts)
     if (c.r.squaredNorm() > 0.0 && !(blocks && blocks->solves(c))) apply_point_impulse(c, c.r, bodies, blocks);
   exchange.end_sweep(bodies);
+}
+
+void split_phases(const std::vector<int> &order, const std::vector<char> &is_shared, int nphases, int own,
+                  std::vector<std::vector<int>> &phase_points)
+{
+  phase_points.resize(nphases);
+  for (auto &p : phase_points) p.clear();
+  long long nshared = 0;
+  for (int k : order) nshared += is_shared[k];
+  const long long nfree = (long long)order.size() - nshared;
+  // phase sizes n_p: own's n_own + nshared = every other's
+  std::vector<long long> quota(nphases, 0);
+  if (nphases == 1) {
+    quota[0] = nfree;
+  } else {
+    const long long even = (nfree + nshared) / nphases;
+    quota[own] = std::max(0LL, even - nshared);
+    const long long rest = nfree - quota[own];
+    for (int p = 0, q = 0; p < nphases; p++)
+      if (p != own) quota[p] = rest / (nphases - 1) + (q++ < rest % (nphases - 1));
+  }
+  int phase = 0;
+  long long filled = 0;    // unshared points in `phase` so far
+  for (int k : order) {
+    if (is_shared[k]) {
+      phase_points[own].push_back(k);
+      continue;
+    }
+    while (phase < nphases - 1 && filled >= quota[phase]) phase++, filled = 0;
+    phase_points[phase].push_back(k);
+    filled++;
+  }
 }
 
 namespace {
@@ -64,6 +98,17 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
   std::vector<int> group_order;
   if (opt.group_inner > 0) groups.build(contacts, swept, bodies, blocks);
 
+  // Gauss-Seidel between ranks: which points are shared with other ranks' sweeps
+  const int nphases = exchange.phases();
+  std::vector<char> is_shared, group_shared;    // per point, per group
+  std::vector<std::vector<int>> phase_parts;
+  if (nphases > 1) {
+    is_shared.assign(contacts.size(), 0);
+    for (int k : swept) is_shared[k] = exchange.shared(contacts[k]);
+    group_shared.assign(groups.ngroups(), 0);
+    for (int g = 0; g < groups.ngroups(); g++) group_shared[g] = is_shared[groups.points_of(g).front()];
+  }
+
   // the relaxation in use: halved for the rest of the step once the residual has stalled
   double relax = opt.relax, best = std::numeric_limits<double>::infinity();
   int best_at = 0;
@@ -81,13 +126,26 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     }
     // the Quad sums of the sweeps the test does not read are not summed
     const bool checked = (res.sweeps + 1) % opt.check_every == 0 || res.sweeps + 1 == opt.max_sweeps;
+    // what a sweep visits: the points, or their groups (a group's points share their bodies, so
+    // that they are all shared or none)
+    const bool grouped = opt.group_inner > 0;
+    if (grouped) groups.order(*ord, group_order);
+    const std::vector<int> &visit = grouped ? group_order : *ord;
+    auto sweep_part = [&](const std::vector<int> &part) {
+      if (!grouped) return sweep(contacts, part, bodies, relax, blocks, checked);
+      return groups.sweep(contacts, part, bodies, relax, blocks, opt.group_inner, opt.group_tol, checked);
+    };
     exchange.begin_sweep(bodies);
     QuadSums q;
-    if (opt.group_inner > 0) {
-      groups.order(*ord, group_order);
-      q = groups.sweep(contacts, group_order, bodies, relax, blocks, opt.group_inner, opt.group_tol, checked);
+    if (nphases == 1) {
+      q = sweep_part(visit);
     } else {
-      q = sweep(contacts, *ord, bodies, relax, blocks, checked);
+      // the ranks sweep their shared points in turn, a phase each
+      split_phases(visit, grouped ? group_shared : is_shared, nphases, exchange.own_phase(), phase_parts);
+      for (int p = 0; p < nphases; p++) {
+        q.add(sweep_part(phase_parts[p]));
+        if (p + 1 < nphases) exchange.end_phase(bodies);
+      }
     }
     exchange.end_sweep(bodies);
     res.sweeps++;

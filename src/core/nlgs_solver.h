@@ -55,7 +55,24 @@ class RankExchange {
   virtual void begin_sweep(std::vector<SolverBody> &) {}
   virtual void end_sweep(std::vector<SolverBody> &) {}
   virtual void sum(double *, int) {}
+  // Gauss-Seidel between ranks (doc/Howto_bcm.rst, "Parallel scheme"): a sweep runs in phases();
+  // a point on a body that other ranks' points move too (shared) is swept in this rank's
+  // own_phase() only, the others in any phase, and end_phase makes the changes of a phase known
+  // to every rank before the next one starts. One phase: the sweep is swept whole.
+  virtual int phases() const { return 1; }
+  virtual int own_phase() const { return 0; }
+  virtual bool shared(const SolverContact &) const { return false; }
+  virtual void end_phase(std::vector<SolverBody> &) {}
+  // at the start of a step: the blocks have settled, no impulse is applied yet
+  virtual void settled(std::vector<SolverBody> &) {}
 };
+
+// the items (points or groups of points) of `order` for each of `nphases` phases, each in the
+// order of `order`: a shared item in `own` only; the others spread so that every phase has about
+// the same share of this rank's items, own's fewer by its shared ones (while the ranks sweep
+// their shared items in turn, the others sweep unshared ones)
+void split_phases(const std::vector<int> &order, const std::vector<char> &is_shared, int nphases, int own,
+                  std::vector<std::vector<int>> &phase_points);
 
 // apply the contacts' starting impulses r (the warm start) to the bodies; with blocks, first
 // their elastic points' impulses for the free velocities (BodyBlocks::settle)

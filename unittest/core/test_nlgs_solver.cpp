@@ -291,3 +291,72 @@ TEST(NlgsSolver, OnlyTheCheckedSweepsAreMeasured)
     EXPECT_LT(res.residual, opt.tol);
   }
 }
+
+// the phases of a sweep between ranks: every point once, in the sweep's order; the shared ones
+// in the rank's own phase only, which takes that many fewer of the others
+TEST(NlgsSolver, SplitPhasesPutsTheSharedPointsInTheRanksOwnPhase)
+{
+  const std::vector<int> order = {9, 8, 7, 6, 5, 4, 3, 2, 1, 0};
+  std::vector<char> shared(10, 0);
+  for (int k : {2, 5, 7}) shared[k] = 1;
+  std::vector<std::vector<int>> phases;
+  split_phases(order, shared, 3, 1, phases);
+  ASSERT_EQ(phases.size(), 3u);
+  // 10 points, a third each: own has its 3 shared and none of the 7 others, which go 4 and 3
+  EXPECT_EQ(phases[0], (std::vector<int>{9, 8, 6, 4}));
+  EXPECT_EQ(phases[1], (std::vector<int>{7, 5, 2}));
+  EXPECT_EQ(phases[2], (std::vector<int>{3, 1, 0}));
+  // few shared points: own takes some of the others too
+  std::vector<char> one(10, 0);
+  one[0] = 1;
+  split_phases(order, one, 2, 0, phases);
+  EXPECT_EQ(phases[0], (std::vector<int>{9, 8, 7, 6, 0}));
+  EXPECT_EQ(phases[1], (std::vector<int>{5, 4, 3, 2, 1}));
+  // one phase: the sweep whole
+  split_phases(order, shared, 1, 0, phases);
+  EXPECT_EQ(phases[0], order);
+}
+
+namespace {
+// a serial stand-in for ranks swept in turn: three phases, this rank's the second, the points
+// on body `shared_body` shared
+struct PhasedExchange : RankExchange {
+  int shared_body = 2, end_phases = 0, sweeps = 0;
+  int phases() const override { return 3; }
+  int own_phase() const override { return 1; }
+  bool shared(const SolverContact &c) const override { return c.a == shared_body || c.b == shared_body; }
+  void end_phase(std::vector<SolverBody> &) override { end_phases++; }
+  void end_sweep(std::vector<SolverBody> &) override { sweeps++; }
+};
+}    // namespace
+
+// swept in phases, the stack of three cubes carries 3, 2 and 1 weights as one sweep carries
+// them, with an exchange between every two phases of every sweep
+TEST(NlgsSolver, PhasedSweepsCarryAStackAsWholeSweepsDo)
+{
+  const double g = 9.81, h = 1e-3;
+  std::vector<SolverBody> bodies = {SolverBody(), cube(), cube(), cube()};
+  std::vector<SolverContact> contacts;
+  for (int k = 0; k < 3; k++) {
+    bodies[k + 1].v = Vec3(0.0, 0.0, -g * h);
+    for (double x : {-0.5, 0.5})
+      for (double y : {-0.5, 0.5})
+        contacts.push_back(point(bodies, k, k + 1, Vec3(x, y, k == 0 ? -0.5 : 0.5), Vec3(x, y, -0.5), Vec3::UnitZ()));
+  }
+  NlgsOptions opt;
+  opt.tol = 1e-10;
+  opt.check_every = 1;
+  opt.max_sweeps = 100000;
+  opt.order = SweepOrder::forward;
+  PhasedExchange phased;
+  const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, phased, 12);
+  EXPECT_TRUE(res.converged);
+  EXPECT_EQ(phased.sweeps, res.sweeps);
+  EXPECT_EQ(phased.end_phases, 2 * res.sweeps);
+  for (int k = 0; k < 3; k++) {
+    double carried = 0.0;
+    for (int j = 0; j < 4; j++) carried += (contacts[4 * k + j].frame.transpose() * contacts[4 * k + j].r).z();
+    EXPECT_NEAR(carried, (3 - k) * g * h, 1e-7 * g * h) << "face " << k;
+  }
+  for (int k = 1; k < 4; k++) EXPECT_LT(bodies[k].v.norm(), 1e-7 * g * h);
+}

@@ -227,6 +227,104 @@ TEST_F(BondBCMTest, GrainBetweenPlatesBreaksAtAForceProportionalToCt)
   EXPECT_EQ(lost[0], lost[1]);
 }
 
+namespace {
+void run_lines(LAMMPS *lmp, const std::string &lines)
+{
+  std::istringstream in(lines);
+  std::string line;
+  while (std::getline(in, line)) lmp->input->one(line);
+}
+}    // namespace
+
+// 8 glued grains poured on one rank, then pressed by a lid for 60 steps on every rank count, the
+// ranks meeting across the pile (processors * 1 1). Swept in turn (ranks gauss-seidel, every step
+// on 2 ranks) and at once (ranks jacobi), the lid ends where it ends on one rank, within the
+// tolerance, and the energy account closes: each rank holding a grain solves it whole, and its
+// copies' terms count once
+TEST_F(BondBCMTest, GluedPileUnderALidIsTheSameSweptInTurnOrAtOnce)
+{
+  const std::string file = prefix + "turns.restart", log = prefix + "turns.log";
+  const std::string fixes = "bond_style bcm\nbond_coeff 1 1e6 1e6\ncompute cb all bcm/bonds\n"
+                            "fix g all gravity 9.81 vector 0 0 -1\n"
+                            "fix nscd all bcm/nscd mu 0.4 order forward groups 20 sweeps 4000 wall zlo fixed 0 "
+                            "wall xlo fixed 0 wall xhi fixed 0.0025 wall ylo fixed 0 wall yhi fixed 0.0025";
+  // the lid's fix has another ID: the poured pile's has one wall fewer
+  std::string press = fixes;
+  press.replace(press.find("fix nscd"), 8, "fix press");
+  struct Result {
+    double lid, travel, residual, work, lost;
+    std::string summary;
+  };
+  auto pressed = [&](LAMMPS *l, const std::string &ranks, const std::string &logfile, const std::string &cut) {
+    run_lines(l, "clear\nprocessors * 1 1\nread_restart " + file + "\ncomm_modify vel yes\n" + cut + "log " + logfile +
+                     "\nvariable ztop equal $(bound(all,zmax)+1e-6)\n" + press +
+                     " wall zhi stress ${ztop} 2000 mass 1e-4 ranks " + ranks + "\ntimestep 2e-5\nrun 0 post no");
+    Fix *fix = l->modify->get_fix_by_id("press");
+    const int E = 8 + 3 * 6;    // six walls: the lid is the last, then the energy account
+    Result r{0.0, 0.0, 0.0, 0.0, 0.0, ""};
+    const double z0 = fix->compute_vector(8 + 3 * 5);
+    for (int k = 0; k < 60; ++k) {
+      run_lines(l, "run 1 post no");
+      r.residual = std::max(r.residual, std::fabs(fix->compute_vector(E + 4)));
+      r.work = std::max(r.work, std::fabs(fix->compute_vector(E + 1)));
+    }
+    r.lid = fix->compute_vector(8 + 3 * 5);
+    r.travel = z0 - r.lid;
+    r.lost = l->input->variable->compute_equal("c_cb[3]+c_cb[4]");
+    run_lines(l, "run 0 post no\nlog none");
+    return r;
+  };
+  Result solo;
+  if (me == 0) {
+    const char *args[] = {"lmp", "-log", "none", "-echo", "none", "-screen", "none", nullptr};
+    auto *one = new LAMMPS(7, (char **) args, MPI_COMM_SELF);
+    run_lines(one, "units si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
+                   "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
+                   "region box block 0 0.0025 0 0.0025 0 0.005\n"
+                   "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
+                   "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
+                   "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
+                   "spacing 0.00125\n" +
+                       fixes + "\ntimestep 2e-5\nrun 900 post no\nwrite_restart " + file);
+    solo = pressed(one, "gauss-seidel", prefix + "turns_solo.log", "");
+    delete one;
+  }
+  MPI_Bcast(&solo.lid, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Bcast(&solo.travel, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  // the cuts from a quarter of the box, through the grains of the first column
+  std::string cut;
+  if (nprocs > 1) {
+    cut = "balance 0.0 x";
+    for (int p = 1; p < nprocs; ++p) cut += fmt::format(" {}", 0.25 + 0.5 * (p - 1) / (nprocs - 1));
+    cut += "\n";
+  }
+  for (const std::string ranks : {"gauss-seidel", "jacobi"}) {
+    SCOPED_TRACE(ranks);
+    const Result r = pressed(lmp, ranks, log, cut);
+    if (me != 0) continue;
+    std::ifstream in(log);
+    std::string line, summary;
+    while (std::getline(in, line))
+      if (line.rfind("Fix bcm/nscd press:", 0) == 0) summary = line;
+    const std::size_t from = summary.find("not converged");
+    std::fprintf(stderr, "[ turns, %s ] lid moved %.6g m on %d ranks, %.6g on 1 rank; energy residual %.3g of a work %.3g; %s\n",
+                 ranks.c_str(), r.travel, nprocs, solo.travel, r.residual, r.work,
+                 summary.substr(from == std::string::npos ? 0 : from, 160).c_str());
+    ASSERT_GT(solo.travel, 0.0);
+    EXPECT_NEAR(r.travel / solo.travel, 1.0, 0.02);
+    EXPECT_EQ(r.lost, 0.0);
+    EXPECT_LT(r.residual, 1e-12 * r.work);
+    // the steps that were Gauss-Seidel between ranks: all of them in turn, none at once
+    if (nprocs > 1) {
+      EXPECT_NE(summary.find(ranks == "jacobi" ? " 0 Gauss-Seidel between ranks" : " 60 Gauss-Seidel between ranks"),
+                std::string::npos)
+          << summary;
+      // grains that several ranks hold, on both sides of the cut
+      EXPECT_EQ(summary.find(" 0.0% of the points on cells several ranks touch"), std::string::npos) << summary;
+    }
+  }
+}
+
 // A dense pile of 8 glued grains settling under gravity into a walled box: the loads (weights,
 // slow impacts) stay below 1e-3 C_t S, so no bond may be lost; the energy account closes, the
 // dissipation never falls by more than 1e-4 of the work, and the dissipation of the solve (less

@@ -491,6 +491,7 @@ TEST_F(FixNSCDTest, Errors)
   TEST_FAILURE(".*tol must be positive.*", command("fix b all bcm/nscd tol 0"););
   TEST_FAILURE(".*stall must be 0 \\(off\\) or a number of sweeps, got -1.*", command("fix b all bcm/nscd stall -1"););
   TEST_FAILURE(".*order must be forward, alternate, random or random/cell, got sideways.*", command("fix_modify nscd order sideways"););
+  TEST_FAILURE(".*ranks must be gauss-seidel or jacobi, got together.*", command("fix b all bcm/nscd ranks together"););
   TEST_FAILURE(".*Fix nscd bcm/nscd does not support fix_modify mu command.*", command("fix_modify nscd mu 0.1"););
   TEST_FAILURE(".*fix_modify nscd tol.*", command("fix_modify nscd tol"););
   TEST_FAILURE(".*both integrate the same atoms.*", {
