@@ -10,8 +10,10 @@
 # solver's set-up per step, ns of the sweeps per contact point per sweep (all points, bond points
 # included) and per swept point (not the bond points a grain's block solves), detection us per
 # cell, and the memory fix bcm/nscd reports.
-# Then the dense case on 1, 2 and 4 ranks (BCM_BENCH_RANKS) with the first build: time per
-# step, speed-up over 1 rank, sweeps per step, and where the lid and the mean cell height end.
+# Then the dense case on 1, 2 and 4 ranks (BCM_BENCH_RANKS) with the first build, the ranks
+# swept in turn (ranks gauss-seidel, the default) and at once (ranks jacobi) side by side: time
+# per step, speed-up over 1 rank, sweeps per step, and where the lid and the mean cell height
+# end. BCM_BENCH_RANKS_ONLY=1 runs this part alone.
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
 # sample by sample, so that old and new are measured side by side on a noisy machine:
 #   examples/bench/bench.sh [lmp ...]
@@ -45,6 +47,7 @@ printf "%-10s %8s %10s %8s %10s %10s %12s %12s %14s %12s\n" build cells points s
 builds=("$@")
 cases=("125 10" "1000 3")
 [ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 20")
+[ -n "${BCM_BENCH_RANKS_ONLY:-}" ] && cases=()
 for case in "${cases[@]}"; do
   read -r name steps <<< "$case"
   b=0
@@ -65,22 +68,26 @@ for case in "${cases[@]}"; do
 done
 [ -f "$sample" ] || exit 0
 echo
-echo "dense, 11,250 cells, 20 loading steps, build 1 on N ranks"
-printf "%6s %10s %9s %8s %14s %14s\n" ranks "s/step" speed-up sweeps "lid z (m)" "mean z (m)"
+echo "dense, 11,250 cells, 20 loading steps, build 1 on N ranks, swept in turn (gauss-seidel) or at once (jacobi)"
+printf "%6s %-13s %10s %9s %8s %14s %14s\n" ranks coupling "s/step" speed-up sweeps "lid z (m)" "mean z (m)"
 lmp=${builds[0]}
 t1=""
 for np in ${BCM_BENCH_RANKS:-1 2 4}; do
-  log=log.bench.ranks.$np
-  rm -rf "out.dense3.np$np"
-  mpirun -np "$np" $lmp -in dense/in.load -var sample "$sample" -var tiles 3 -var tiler dense/tile.py -var steps 20 \
-    -var out "out.dense3.np$np" -log "$log" -screen none
-  line=$(awk -v np="$np" -v t1="$t1" '
-    /^ *Step/ {for (i = 1; i <= NF; i++) {if ($i == "f_nscd[24]") cz = i; if ($i == "v_zbar") cm = i}; next}
-    cz && $1 ~ /^[0-9]+$/ {lid = $cz; zbar = $cm}
-    /^Fix bcm\/nscd/ {for (i = 1; i <= NF; i++) {
-        if ($i == "sweeps" && $(i+1) == "per") sweeps = $(i-1);
-        if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") tps = $(i+1)}}
-    END {printf "%6d %10s %9.2f %8s %14s %14s\n", np, tps, (t1 == "" ? 1 : t1 / tps), sweeps, lid, zbar}' "$log")
-  echo "$line"
-  [ -n "$t1" ] || t1=$(echo "$line" | awk '{print $2}')    # the first rank count's time per step
+  couplings="gauss-seidel jacobi"
+  [ "$np" -gt 1 ] || couplings="gauss-seidel"    # the same on one rank
+  for coupling in $couplings; do
+    log=log.bench.ranks.$np.$coupling
+    rm -rf "out.dense3.np$np.$coupling"
+    mpirun -np "$np" $lmp -in dense/in.load -var sample "$sample" -var tiles 3 -var tiler dense/tile.py -var steps 20 \
+      -var solver "order forward groups 20 ranks $coupling" -var out "out.dense3.np$np.$coupling" -log "$log" -screen none
+    line=$(awk -v np="$np" -v coupling="$coupling" -v t1="$t1" '
+      /^ *Step/ {for (i = 1; i <= NF; i++) {if ($i == "f_nscd[24]") cz = i; if ($i == "v_zbar") cm = i}; next}
+      cz && $1 ~ /^[0-9]+$/ {lid = $cz; zbar = $cm}
+      /^Fix bcm\/nscd/ {for (i = 1; i <= NF; i++) {
+          if ($i == "sweeps" && $(i+1) == "per") sweeps = $(i-1);
+          if ($i == "step" && $(i-1) == "per" && $(i-2) == "time") tps = $(i+1)}}
+      END {printf "%6d %-13s %10s %9.2f %8s %14s %14s\n", np, coupling, tps, (t1 == "" ? 1 : t1 / tps), sweeps, lid, zbar}' "$log")
+    echo "$line"
+    [ -n "$t1" ] || t1=$(echo "$line" | awk '{print $3}')    # one rank's time per step
+  done
 done

@@ -2,12 +2,12 @@
 # Dense packing of breakable glued grains (in.dense): the whole protocol (deposition, the lid
 # brought down, then raised to 0.05 C_t) on 1, 2 and 4 MPI ranks; the first rank count's
 # deposited sample loaded again on the other rank counts (the same sample: its loaded height and
-# bonds across ranks), and on one rank without the relaxation of stalled steps (stall 0),
-# side by side; then, on one rank, the contact points swept one by one against solved in
-# groups on the same first steps of the loading (in.load, from the deposited sample), and the
-# rigid-bond solver (law tresca, the bonds swept point by point) against the elastic blocks on
-# the same slice of the deposition. Prints summarize.py's numbers and fix bcm/nscd's timings
-# per run.
+# bonds across ranks), there with the ranks swept in turn (ranks gauss-seidel) and at once
+# (ranks jacobi) side by side, and on one rank without the relaxation of stalled steps (stall 0);
+# then, on one rank, the contact points swept one by one against solved in groups on the same
+# first steps of the loading (in.load, from the deposited sample), and the rigid-bond solver
+# (law tresca, the bonds swept point by point) against the elastic blocks on the same slice of
+# the deposition. Prints summarize.py's numbers and fix bcm/nscd's timings per run.
 #   examples/bench/dense/bench.sh [lmp] [ranks...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -27,8 +27,13 @@ run_dense() {    # name ranks [in.dense -var options]
 for np in $ranks; do run_dense "np$np" "$np"; done
 first=$(echo $ranks | awk '{print $1}')
 sample="np$first/deposited.restart"
-# on the first rank count this is np$first again, step for step
-for np in $ranks; do [ "$np" = "$first" ] || run_dense "same_np$np" "$np" -var sample "$sample"; done
+# on the first rank count this is np$first again, step for step; the other rank counts also with
+# the ranks swept at once (ranks jacobi) instead of in turn
+for np in $ranks; do
+  [ "$np" = "$first" ] && continue
+  run_dense "same_np$np" "$np" -var sample "$sample"
+  run_dense "same_np${np}_jacobi" "$np" -var sample "$sample" -var solver "order forward groups 20 sweeps 4000 ranks jacobi"
+done
 run_dense same_stall0 1 -var sample "$sample" -var solver "order forward groups 20 sweeps 4000 stall 0"
 for solver in "order random" "order forward groups 20"; do
   name=load_$(echo "$solver" | tr ' ' '_')
