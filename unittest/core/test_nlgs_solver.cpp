@@ -54,6 +54,29 @@ Vec3 total_impulse(const std::vector<SolverContact> &contacts)
   return p;
 }
 
+// three unit cubes stacked on the ground body 0, each falling at dv: four points per face
+void stack_of_three(double dv, std::vector<SolverBody> &bodies, std::vector<SolverContact> &contacts)
+{
+  bodies = {SolverBody(), cube(), cube(), cube()};
+  contacts.clear();
+  for (int k = 0; k < 3; k++) {
+    bodies[k + 1].v = Vec3(0.0, 0.0, -dv);
+    for (double x : {-0.5, 0.5})
+      for (double y : {-0.5, 0.5})
+        contacts.push_back(point(bodies, k, k + 1, Vec3(x, y, k == 0 ? -0.5 : 0.5), Vec3(x, y, -0.5), Vec3::UnitZ()));
+  }
+}
+
+// converged far below any test's margin
+NlgsOptions tight_options()
+{
+  NlgsOptions opt;
+  opt.tol = 1e-10;
+  opt.check_every = 1;
+  opt.max_sweeps = 100000;
+  return opt;
+}
+
 // counts the calls of the solver to the exchange
 struct CountingExchange : RankExchange {
   int begins = 0, ends = 0, sums = 0;
@@ -225,18 +248,10 @@ TEST(NlgsSolver, RandomOrderOfCellsCarriesAStack)
   const double g = 9.81, h = 1e-3;
   double forward[3] = {0, 0, 0};
   for (SweepOrder order : {SweepOrder::forward, SweepOrder::random_cells}) {
-    std::vector<SolverBody> bodies = {SolverBody(), cube(), cube(), cube()};
+    std::vector<SolverBody> bodies;
     std::vector<SolverContact> contacts;
-    for (int k = 0; k < 3; k++) {
-      bodies[k + 1].v = Vec3(0.0, 0.0, -g * h);
-      for (double x : {-0.5, 0.5})
-        for (double y : {-0.5, 0.5})
-          contacts.push_back(point(bodies, k, k + 1, Vec3(x, y, k == 0 ? -0.5 : 0.5), Vec3(x, y, -0.5), Vec3::UnitZ()));
-    }
-    NlgsOptions opt;
-    opt.tol = 1e-10;
-    opt.check_every = 1;
-    opt.max_sweeps = 100000;
+    stack_of_three(g * h, bodies, contacts);
+    NlgsOptions opt = tight_options();
     opt.order = order;
     opt.seed = 3;
     RankExchange serial;
@@ -335,18 +350,10 @@ struct PhasedExchange : RankExchange {
 TEST(NlgsSolver, PhasedSweepsCarryAStackAsWholeSweepsDo)
 {
   const double g = 9.81, h = 1e-3;
-  std::vector<SolverBody> bodies = {SolverBody(), cube(), cube(), cube()};
+  std::vector<SolverBody> bodies;
   std::vector<SolverContact> contacts;
-  for (int k = 0; k < 3; k++) {
-    bodies[k + 1].v = Vec3(0.0, 0.0, -g * h);
-    for (double x : {-0.5, 0.5})
-      for (double y : {-0.5, 0.5})
-        contacts.push_back(point(bodies, k, k + 1, Vec3(x, y, k == 0 ? -0.5 : 0.5), Vec3(x, y, -0.5), Vec3::UnitZ()));
-  }
-  NlgsOptions opt;
-  opt.tol = 1e-10;
-  opt.check_every = 1;
-  opt.max_sweeps = 100000;
+  stack_of_three(g * h, bodies, contacts);
+  NlgsOptions opt = tight_options();
   opt.order = SweepOrder::forward;
   PhasedExchange phased;
   const NlgsResult res = nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, phased, 12);
