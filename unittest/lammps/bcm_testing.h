@@ -2,6 +2,8 @@
 #ifndef BCM_TESTING_H
 #define BCM_TESTING_H
 
+#include "input.h"
+#include "lammps.h"
 #include "testing/core.h"
 
 #include <mpi.h>
@@ -33,6 +35,21 @@ class Test : public LAMMPSTest {
     });
   }
 };
+
+// input lines run one by one on an instance of LAMMPS other than the test's own
+inline void run_lines(LAMMPS_NS::LAMMPS *lmp, const std::string &lines)
+{
+  std::istringstream in(lines);
+  std::string line;
+  while (std::getline(in, line)) lmp->input->one(line);
+}
+
+// a LAMMPS on this rank alone, silent: the one-rank reference of a run on all ranks
+inline LAMMPS_NS::LAMMPS *solo_lammps()
+{
+  const char *args[] = {"lmp", "-log", "none", "-echo", "none", "-screen", "none", nullptr};
+  return new LAMMPS_NS::LAMMPS(7, (char **) args, MPI_COMM_SELF);
+}
 
 // every rank's values, concatenated in rank order, on every rank of comm
 inline std::vector<double> allgather(const std::vector<double> &mine, MPI_Comm comm)

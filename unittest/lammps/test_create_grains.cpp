@@ -183,11 +183,8 @@ TEST_F(CreateGrainsTest, SameSampleOnOneRankAndOnAll)
   // the same input on rank 0 alone
   int ok = 1;
   if (me == 0) {
-    const char *args[] = {"lmp", "-log", "none", "-echo", "none", "-screen", "none", nullptr};
-    auto *solo = new LAMMPS(7, (char **) args, MPI_COMM_SELF);
-    std::istringstream in(make);
-    std::string line;
-    while (std::getline(in, line)) solo->input->one(line);
+    auto *solo = bcm_testing::solo_lammps();
+    bcm_testing::run_lines(solo, make);
     const auto there = gather(solo, MPI_COMM_SELF);
     ok = there.size() == here.size();
     for (const auto &[tag, c] : here) {

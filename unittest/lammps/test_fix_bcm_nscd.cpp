@@ -90,12 +90,6 @@ std::map<tagint, CellState> gather(LAMMPS *lmp, MPI_Comm comm)
   return out;
 }
 
-void run_lines(LAMMPS *lmp, const std::string &lines)
-{
-  std::istringstream in(lines);
-  std::string line;
-  while (std::getline(in, line)) lmp->input->one(line);
-}
 
 double fix_vector(LAMMPS *lmp, const char *id, int k)
 {
@@ -393,9 +387,8 @@ TEST_F(FixNSCDTest, PackingIsTheSameOnOneRankAndOnAll)
   const double zbar = lmp->input->variable->compute_equal("v_zbar");
   double zsolo = 0.0;
   if (me == 0) {
-    const char *args[] = {"lmp", "-log", "none", "-echo", "none", "-screen", "none", nullptr};
-    auto *solo = new LAMMPS(7, (char **) args, MPI_COMM_SELF);
-    run_lines(solo, input);
+    auto *solo = bcm_testing::solo_lammps();
+    bcm_testing::run_lines(solo, input);
     zsolo = solo->input->variable->compute_equal("v_zbar");
     delete solo;
     // packing fraction = V_s / (A 2 zbar), as the mean heights
