@@ -101,7 +101,8 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
   // Gauss-Seidel between ranks: which points are shared with other ranks' sweeps
   const int nphases = exchange.phases();
   std::vector<char> is_shared, group_shared;    // per point, per group
-  std::vector<std::vector<int>> phase_parts;
+  std::vector<std::vector<int>> phase_parts, fixed_parts[2];    // the latter: forward, backward
+  bool fixed_split[2] = {false, false};
   if (nphases > 1) {
     is_shared.assign(contacts.size(), 0);
     for (int k : swept) is_shared[k] = exchange.shared(contacts[k]);
@@ -140,10 +141,17 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     if (nphases == 1) {
       q = sweep_part(visit);
     } else {
-      // the ranks sweep their shared points in turn, a phase each
-      split_phases(visit, grouped ? group_shared : is_shared, nphases, exchange.own_phase(), phase_parts);
+      // the ranks sweep their shared points in turn, a phase each; a fixed order (forward, or
+      // its reverse) is split once per step
+      std::vector<std::vector<int>> *parts = &phase_parts;
+      const bool fixed = opt.order == SweepOrder::forward || opt.order == SweepOrder::alternate;
+      const int which = ord == &backward;
+      if (fixed) parts = &fixed_parts[which];
+      if (!fixed || !fixed_split[which])
+        split_phases(visit, grouped ? group_shared : is_shared, nphases, exchange.own_phase(), *parts);
+      if (fixed) fixed_split[which] = true;
       for (int p = 0; p < nphases; p++) {
-        q.add(sweep_part(phase_parts[p]));
+        q.add(sweep_part((*parts)[p]));
         if (p + 1 < nphases) exchange.end_phase(bodies);
       }
     }
