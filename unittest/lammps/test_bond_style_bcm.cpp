@@ -493,7 +493,8 @@ TEST_F(BondBCMTest, CompactionExampleWritesWhatItsComputesGive)
 }
 
 // examples/compaction/in.compaction shrunk as above, with restart files in stage 3: a run that
-// goes on from the one at step 20 ends where the uninterrupted run ends. On 1 rank only: the
+// goes on from the one at step 20 ends where the uninterrupted run ends, and so does stage 3 run
+// again from the assembly's restart file (-var from). On 1 rank only: the
 // cuts between ranks are not in a restart file, so on 2 ranks the run that goes on takes
 // another path within the tolerance
 TEST_F(BondBCMTest, CompactionExampleGoesOnFromItsRestartFileAsTheRunDid)
@@ -530,6 +531,24 @@ TEST_F(BondBCMTest, CompactionExampleGoesOnFromItsRestartFileAsTheRunDid)
     else if (!line.empty()) rows++;
   EXPECT_EQ(headers, 2);
   EXPECT_EQ(rows, 5 + 3);
+
+  // stage 3 again from the first run's assembly, into another folder: the same 40 steps
+  const std::string again = prefix + "compaction_from";
+  run("clear\nvariable resume delete\nvariable resume index none\nvariable out delete\nvariable out index " + again +
+      "\nvariable from delete\nvariable from index " + out + "\n" + vars + "include " BCM_EXAMPLES_DIR "/compaction/in.compaction");
+  EXPECT_EQ(eq("step"), 40.0);
+  EXPECT_DOUBLE_EQ(eq("v_ramp"), target);
+  EXPECT_NEAR(eq("v_eps"), eps, 1e-9 * eps);
+  EXPECT_NEAR(eq("f_nscd[24]"), lid, 1e-12 * lid);
+  EXPECT_NEAR(eq("f_nscd[26]"), force, 1e-9 * std::fabs(force) + 1e-15);
+  EXPECT_NEAR(eq("c_ke"), ke, 1e-9 * ke + 1e-30);
+  EXPECT_NEAR(eq("f_nscd[30]"), dissipated, 1e-9 * std::fabs(dissipated) + 1e-30);
+  EXPECT_EQ(eq("c_cb[3]"), lost_t);
+  EXPECT_EQ(eq("c_cb[4]"), lost_s);
+  std::ifstream csv2(again + "/compaction.csv");
+  rows = 0;
+  for (std::string line; std::getline(csv2, line);) rows += !line.empty() && line.rfind("step,", 0) != 0;
+  EXPECT_EQ(rows, 5);
 }
 
 TEST_F(BondBCMTest, Errors)
