@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The scatter of the pour (in.dense's deposition): the same pour at four tolerances within 2% of
+# 1e-4, on each rank count; prints each pour's mean cell height (and what summarize.py says of
+# its bonds and convergence), then per rank count the mean, standard deviation and range of the
+# heights (doc/Howto_bcm.rst, "Bond stiffness", the dense benchmark).
+#   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2)
+# BCM_POUR_STEPS shortens the pours (a check of the script, not of the scatter).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+lmp=${1:-$("$here/../../../tools/build.sh" | tail -n 1)}
+shift || true
+ranks=${*:-1 2}
+cd "$here"
+tols="0.98e-4 0.99e-4 1e-4 1.01e-4"
+for np in $ranks; do
+  heights=""
+  for tol in $tols; do
+    out="pour_np${np}_tol$tol"
+    rm -rf "$out" && mkdir -p "$out"
+    mpirun -np "$np" $lmp -in in.dense -var out "$out" -var ramp 0 -var deposit "${BCM_POUR_STEPS:-6000}" \
+      -var solver "order forward groups 20 sweeps 4000 tol $tol" -log "$out/log.lammps" -screen none
+    h=$(awk '/^mean height/ {print $3}' "$out/summary")
+    heights="$heights $h"
+    echo "$np ranks, tol $tol: mean cell height $h m"
+    python3 summarize.py "$out" | grep -E "deposition:|deepest" | sed 's/^ */    /'
+  done
+  echo "$heights" | awk -v np="$np" '{n = NF; for (i = 1; i <= n; i++) {s += $i; if (i == 1 || $i < lo) lo = $i; if (i == 1 || $i > hi) hi = $i}
+    m = s / n; for (i = 1; i <= n; i++) v += ($i - m)^2
+    printf "%d ranks: mean %.6g m, sd %.3g m, range %.2f%% of the mean (%d pours)\n", np, m, sqrt(v / (n - 1)), 100 * (hi - lo) / m, n}'
+done
