@@ -20,6 +20,7 @@
 #include <fstream>
 #include <mpi.h>
 #include <sstream>
+#include <utility>
 
 using namespace LAMMPS_NS;
 
@@ -509,46 +510,43 @@ TEST_F(BondBCMTest, CompactionExampleGoesOnFromItsRestartFileAsTheRunDid)
   const double lost_t = eq("c_cb[3]"), lost_s = eq("c_cb[4]"), dissipated = eq("f_nscd[30]");
   const double target = eq("v_ramp");    // the wall's stress: the ramp goes on where it was
   const double eps = eq("v_eps"), e = eq("v_e");    // from the walls of the start of stage 3
+  // the end of the uninterrupted run, however stage 3 got there
+  auto expect_its_end = [&](const std::string &how) {
+    SCOPED_TRACE(how);
+    EXPECT_EQ(eq("step"), 40.0);
+    EXPECT_DOUBLE_EQ(eq("v_ramp"), target);
+    EXPECT_NEAR(eq("v_eps"), eps, 1e-9 * eps);
+    EXPECT_NEAR(eq("v_e"), e, 1e-12 * e);
+    EXPECT_NEAR(eq("f_nscd[24]"), lid, 1e-12 * lid);
+    EXPECT_NEAR(eq("f_nscd[26]"), force, 1e-9 * std::fabs(force) + 1e-15);
+    EXPECT_NEAR(eq("c_ke"), ke, 1e-9 * ke + 1e-30);
+    EXPECT_NEAR(eq("f_nscd[30]"), dissipated, 1e-9 * std::fabs(dissipated) + 1e-30);
+    EXPECT_EQ(eq("c_frag[3]"), br);
+    EXPECT_EQ(eq("c_cb[3]"), lost_t);
+    EXPECT_EQ(eq("c_cb[4]"), lost_s);
+  };
+  // a CSV's header lines and rows
+  auto count_lines = [](const std::string &file) {
+    std::ifstream csv(file);
+    std::pair<int, int> n{0, 0};
+    for (std::string line; std::getline(csv, line);)
+      if (line.rfind("step,", 0) == 0) n.first++;
+      else if (!line.empty()) n.second++;
+    return n;
+  };
   // index variables outlive clear: the file to go on from replaces "none"
   run("clear\nvariable resume delete\nvariable resume index " + out + "/stage3.a.restart\n" + vars +
       "include " BCM_EXAMPLES_DIR "/compaction/in.compaction");
-  EXPECT_EQ(eq("step"), 40.0);
-  EXPECT_DOUBLE_EQ(eq("v_ramp"), target);
-  EXPECT_NEAR(eq("v_eps"), eps, 1e-9 * eps);
-  EXPECT_NEAR(eq("v_e"), e, 1e-12 * e);
-  EXPECT_NEAR(eq("f_nscd[24]"), lid, 1e-12 * lid);
-  EXPECT_NEAR(eq("f_nscd[26]"), force, 1e-9 * std::fabs(force) + 1e-15);
-  EXPECT_NEAR(eq("c_ke"), ke, 1e-9 * ke + 1e-30);
-  EXPECT_NEAR(eq("f_nscd[30]"), dissipated, 1e-9 * std::fabs(dissipated) + 1e-30);
-  EXPECT_EQ(eq("c_frag[3]"), br);
-  EXPECT_EQ(eq("c_cb[3]"), lost_t);
-  EXPECT_EQ(eq("c_cb[4]"), lost_s);
+  expect_its_end("going on from step 20");
   // the CSV has the first run's rows to step 40, then the header and the rows from step 20 on
-  std::ifstream csv(out + "/compaction.csv");
-  int headers = 0, rows = 0;
-  for (std::string line; std::getline(csv, line);)
-    if (line.rfind("step,", 0) == 0) headers++;
-    else if (!line.empty()) rows++;
-  EXPECT_EQ(headers, 2);
-  EXPECT_EQ(rows, 5 + 3);
+  EXPECT_EQ(count_lines(out + "/compaction.csv"), std::make_pair(2, 5 + 3));
 
   // stage 3 again from the first run's assembly, into another folder: the same 40 steps
   const std::string again = prefix + "compaction_from";
   run("clear\nvariable resume delete\nvariable resume index none\nvariable out delete\nvariable out index " + again +
       "\nvariable from delete\nvariable from index " + out + "\n" + vars + "include " BCM_EXAMPLES_DIR "/compaction/in.compaction");
-  EXPECT_EQ(eq("step"), 40.0);
-  EXPECT_DOUBLE_EQ(eq("v_ramp"), target);
-  EXPECT_NEAR(eq("v_eps"), eps, 1e-9 * eps);
-  EXPECT_NEAR(eq("f_nscd[24]"), lid, 1e-12 * lid);
-  EXPECT_NEAR(eq("f_nscd[26]"), force, 1e-9 * std::fabs(force) + 1e-15);
-  EXPECT_NEAR(eq("c_ke"), ke, 1e-9 * ke + 1e-30);
-  EXPECT_NEAR(eq("f_nscd[30]"), dissipated, 1e-9 * std::fabs(dissipated) + 1e-30);
-  EXPECT_EQ(eq("c_cb[3]"), lost_t);
-  EXPECT_EQ(eq("c_cb[4]"), lost_s);
-  std::ifstream csv2(again + "/compaction.csv");
-  rows = 0;
-  for (std::string line; std::getline(csv2, line);) rows += !line.empty() && line.rfind("step,", 0) != 0;
-  EXPECT_EQ(rows, 5);
+  expect_its_end("from the assembly");
+  EXPECT_EQ(count_lines(again + "/compaction.csv"), std::make_pair(1, 5));
 }
 
 TEST_F(BondBCMTest, Errors)
