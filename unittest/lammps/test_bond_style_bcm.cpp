@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <mpi.h>
 #include <sstream>
 #include <utility>
@@ -547,6 +548,13 @@ TEST_F(BondBCMTest, CompactionExampleGoesOnFromItsRestartFileAsTheRunDid)
       "\nvariable from delete\nvariable from index " + out + "\n" + vars + "include " BCM_EXAMPLES_DIR "/compaction/in.compaction");
   expect_its_end("from the assembly");
   EXPECT_EQ(count_lines(again + "/compaction.csv"), std::make_pair(1, 5));
+  // its own restart files can be gone on from in its folder: the walls of stage 3 are there too
+  auto text = [](const std::string &file) {
+    std::ifstream in(file);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  EXPECT_FALSE(text(out + "/stage3.walls").empty());
+  EXPECT_EQ(text(again + "/stage3.walls"), text(out + "/stage3.walls"));
 }
 
 TEST_F(BondBCMTest, Errors)
