@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
-# The scatter of the pour (in.dense's deposition): the same pour at four tolerances within 2% of
+# The scatter of the pour (in.dense's deposition): the same pour at eight tolerances within 4% of
 # 1e-4, on each rank count; prints each pour's mean cell height (and what summarize.py says of
 # its bonds and convergence), then per rank count the mean, standard deviation and range of the
 # heights (doc/Howto_bcm.rst, "Bond stiffness", the dense benchmark).
-#   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2)
+#   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2 4; about 70 minutes on 2 cores)
 # BCM_POUR_STEPS shortens the pours (a check of the script, not of the scatter).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 lmp=${1:-$("$here/../../../tools/build.sh" | tail -n 1)}
 shift || true
-ranks=${*:-1 2}
+ranks=${*:-1 2 4}
 cd "$here"
-tols="0.98e-4 0.99e-4 1e-4 1.01e-4"
+tols="0.96e-4 0.97e-4 0.98e-4 0.99e-4 1e-4 1.01e-4 1.02e-4 1.03e-4"
 for np in $ranks; do
   heights=""
   for tol in $tols; do
