@@ -102,7 +102,6 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
   const int nphases = exchange.phases();
   std::vector<char> is_shared, group_shared;    // per point, per group
   std::vector<std::vector<int>> phase_parts, fixed_parts[2];    // the latter: forward, backward
-  bool fixed_split[2] = {false, false};
   if (nphases > 1) {
     is_shared.assign(contacts.size(), 0);
     for (int k : swept) is_shared[k] = exchange.shared(contacts[k]);
@@ -147,9 +146,8 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       const bool fixed = opt.order == SweepOrder::forward || opt.order == SweepOrder::alternate;
       const int which = ord == &backward;
       if (fixed) parts = &fixed_parts[which];
-      if (!fixed || !fixed_split[which])
+      if (!fixed || parts->empty())
         split_phases(visit, grouped ? group_shared : is_shared, nphases, exchange.own_phase(), *parts);
-      if (fixed) fixed_split[which] = true;
       for (int p = 0; p < nphases; p++) {
         q.add(sweep_part((*parts)[p]));
         if (p + 1 < nphases) exchange.end_phase(bodies);

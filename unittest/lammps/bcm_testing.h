@@ -26,22 +26,20 @@ class Test : public LAMMPSTest {
     MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
     prefix = std::string(name()) + "_np" + std::to_string(nprocs) + "_";
   }
-  void run(const std::string &lines)
-  {
-    HIDE_OUTPUT([&] {
-      std::istringstream in(lines);
-      std::string line;
-      while (std::getline(in, line)) command(line);
-    });
-  }
+  void run(const std::string &lines);
 };
 
-// input lines run one by one on an instance of LAMMPS other than the test's own
+// input lines run one by one on an instance of LAMMPS (Test::run: the test's own, silent)
 inline void run_lines(LAMMPS_NS::LAMMPS *lmp, const std::string &lines)
 {
   std::istringstream in(lines);
   std::string line;
   while (std::getline(in, line)) lmp->input->one(line);
+}
+
+inline void Test::run(const std::string &lines)
+{
+  HIDE_OUTPUT([&] { run_lines(lmp, lines); });
 }
 
 // a LAMMPS on this rank alone, silent: the one-rank reference of a run on all ranks

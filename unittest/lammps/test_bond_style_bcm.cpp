@@ -24,6 +24,7 @@
 #include <utility>
 
 using namespace LAMMPS_NS;
+using bcm_testing::run_lines;
 
 extern bool verbose;    // main.cpp
 
@@ -229,7 +230,6 @@ TEST_F(BondBCMTest, GrainBetweenPlatesBreaksAtAForceProportionalToCt)
   EXPECT_EQ(lost[0], lost[1]);
 }
 
-
 // 8 glued grains poured on one rank, then pressed by a lid for 60 steps on every rank count, the
 // ranks meeting across the pile (processors * 1 1). Swept in turn (ranks gauss-seidel, every step
 // on 2 ranks) and at once (ranks jacobi), the lid ends where it ends on one rank, within the
@@ -250,7 +250,7 @@ TEST_F(BondBCMTest, GluedPileUnderALidIsTheSameSweptInTurnOrAtOnce)
     std::string summary;
   };
   auto pressed = [&](LAMMPS *l, const std::string &ranks, const std::string &logfile, const std::string &cut) {
-    bcm_testing::run_lines(l, "clear\nprocessors * 1 1\nread_restart " + file + "\ncomm_modify vel yes\n" + cut + "log " + logfile +
+    run_lines(l, "clear\nprocessors * 1 1\nread_restart " + file + "\ncomm_modify vel yes\n" + cut + "log " + logfile +
                      "\nvariable ztop equal $(bound(all,zmax)+1e-6)\n" + press +
                      " wall zhi stress ${ztop} 2000 mass 1e-4 ranks " + ranks + "\ntimestep 2e-5\nrun 0 post no");
     Fix *fix = l->modify->get_fix_by_id("press");
@@ -258,20 +258,20 @@ TEST_F(BondBCMTest, GluedPileUnderALidIsTheSameSweptInTurnOrAtOnce)
     Result r{0.0, 0.0, 0.0, 0.0, 0.0, ""};
     const double z0 = fix->compute_vector(8 + 3 * 5);
     for (int k = 0; k < 60; ++k) {
-      bcm_testing::run_lines(l, "run 1 post no");
+      run_lines(l, "run 1 post no");
       r.residual = std::max(r.residual, std::fabs(fix->compute_vector(E + 4)));
       r.work = std::max(r.work, std::fabs(fix->compute_vector(E + 1)));
     }
     r.lid = fix->compute_vector(8 + 3 * 5);
     r.travel = z0 - r.lid;
     r.lost = l->input->variable->compute_equal("c_cb[3]+c_cb[4]");
-    bcm_testing::run_lines(l, "run 0 post no\nlog none");
+    run_lines(l, "run 0 post no\nlog none");
     return r;
   };
   Result solo;
   if (me == 0) {
     auto *one = bcm_testing::solo_lammps();
-    bcm_testing::run_lines(one, "units si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
+    run_lines(one, "units si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
                    "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
                    "region box block 0 0.0025 0 0.0025 0 0.005\n"
                    "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"

@@ -90,7 +90,6 @@ std::map<tagint, CellState> gather(LAMMPS *lmp, MPI_Comm comm)
   return out;
 }
 
-
 double fix_vector(LAMMPS *lmp, const char *id, int k)
 {
   return lmp->modify->get_fix_by_id(id)->compute_vector(k);
