@@ -4,14 +4,15 @@
 # its bonds and convergence), then per rank count the mean, standard deviation and range of the
 # heights (doc/Howto_bcm.rst, "Bond stiffness", the dense benchmark).
 #   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2 4; about 70 minutes on 2 cores)
-# BCM_POUR_STEPS shortens the pours (a check of the script, not of the scatter).
+# BCM_POUR_STEPS shortens the pours (a check of the script, not of the scatter); BCM_POUR_TOLS
+# gives other tolerances, e.g. "2.88e-5 2.91e-5 2.94e-5 2.97e-5 3e-5 3.03e-5 3.06e-5 3.09e-5".
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 lmp=${1:-$("$here/../../../tools/build.sh" | tail -n 1)}
 shift || true
 ranks=${*:-1 2 4}
 cd "$here"
-tols="0.96e-4 0.97e-4 0.98e-4 0.99e-4 1e-4 1.01e-4 1.02e-4 1.03e-4"
+tols=${BCM_POUR_TOLS:-"0.96e-4 0.97e-4 0.98e-4 0.99e-4 1e-4 1.01e-4 1.02e-4 1.03e-4"}
 for np in $ranks; do
   heights=""
   for tol in $tols; do
