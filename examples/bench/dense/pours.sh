@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # The scatter of the pour (in.dense's deposition): the same pour at eight tolerances within 4% of
-# 1e-4, on each rank count; prints each pour's mean cell height (and what summarize.py says of
-# its bonds and convergence), then per rank count the mean, standard deviation and range of the
-# heights (doc/Howto_bcm.rst, "Bond stiffness", the dense benchmark).
-#   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2 4; about 70 minutes on 2 cores)
-# BCM_POUR_STEPS shortens the pours (a check of the script, not of the scatter); BCM_POUR_TOLS
+# 1e-4, on each rank count, each then gone on with until the pile is at rest (in.settle, 4000
+# more steps); prints each pour's mean cell height at the end of in.dense's deposition and at
+# rest (and what summarize.py says of its bonds and convergence), then per rank count the mean,
+# standard deviation and range of both heights (doc/Howto_bcm.rst, "Bond stiffness", the dense
+# benchmark).
+#   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2 4; about 3 hours on 2 cores)
+# BCM_POUR_STEPS and BCM_SETTLE_STEPS shorten the pours and their settling (a check of the
+# script, not of the scatter; BCM_SETTLE_STEPS=0 leaves the settling out); BCM_POUR_TOLS
 # gives other tolerances, e.g. "2.88e-5 2.91e-5 2.94e-5 2.97e-5 3e-5 3.03e-5 3.06e-5 3.09e-5".
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -13,8 +16,14 @@ shift || true
 ranks=${*:-1 2 4}
 cd "$here"
 tols=${BCM_POUR_TOLS:-"0.96e-4 0.97e-4 0.98e-4 0.99e-4 1e-4 1.01e-4 1.02e-4 1.03e-4"}
+settle=${BCM_SETTLE_STEPS:-4000}
+spread() {    # label heights...: their mean, standard deviation and range
+  echo "${@:2}" | awk -v label="$1" '{n = NF; for (i = 1; i <= n; i++) {s += $i; if (i == 1 || $i < lo) lo = $i; if (i == 1 || $i > hi) hi = $i}
+    m = s / n; for (i = 1; i <= n; i++) v += ($i - m)^2
+    printf "%s: mean %.6g m, sd %.3g m, range %.2f%% of the mean (%d pours)\n", label, m, sqrt(v / (n - 1)), 100 * (hi - lo) / m, n}'
+}
 for np in $ranks; do
-  heights=""
+  heights="" rest=""
   for tol in $tols; do
     out="pour_np${np}_tol$tol"
     rm -rf "$out" && mkdir -p "$out"
@@ -24,8 +33,13 @@ for np in $ranks; do
     heights="$heights $h"
     echo "$np ranks, tol $tol: mean cell height $h m"
     python3 summarize.py "$out" | grep -E "deposition:|deepest" | sed 's/^ */    /'
+    [ "$settle" -gt 0 ] || continue
+    mkdir -p "$out/rest"
+    mpirun -np "$np" $lmp -in in.settle -var sample "$out/deposited.restart" -var tol "$tol" -var out "$out/rest" \
+      -var steps "$settle" -log "$out/rest/log.lammps" -screen none
+    rest="$rest $(awk '{print $3}' "$out/rest/summary")"
+    echo "    at rest, $settle steps later: $(cat "$out/rest/summary")"
   done
-  echo "$heights" | awk -v np="$np" '{n = NF; for (i = 1; i <= n; i++) {s += $i; if (i == 1 || $i < lo) lo = $i; if (i == 1 || $i > hi) hi = $i}
-    m = s / n; for (i = 1; i <= n; i++) v += ($i - m)^2
-    printf "%d ranks: mean %.6g m, sd %.3g m, range %.2f%% of the mean (%d pours)\n", np, m, sqrt(v / (n - 1)), 100 * (hi - lo) / m, n}'
+  spread "$np ranks, end of the deposition" $heights
+  [ -z "$rest" ] || spread "$np ranks, at rest" $rest
 done
