@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The scatter of the pour (in.dense's deposition): the same pour at eight tolerances within 4% of
-# 1e-4, on each rank count, each then gone on with until the pile is at rest (in.settle, 4000
-# more steps); prints each pour's mean cell height at the end of in.dense's deposition and at
+# 1e-4, on each rank count, each then gone on with until the pile is at rest (in.dense's settle,
+# 4000 more steps); prints each pour's mean cell height at the end of in.dense's deposition and at
 # rest (and what summarize.py says of its bonds and convergence), then per rank count the mean,
 # standard deviation and range of both heights (doc/Howto_bcm.rst, "Bond stiffness", the dense
 # benchmark).
@@ -28,17 +28,14 @@ for np in $ranks; do
     out="pour_np${np}_tol$tol"
     rm -rf "$out" && mkdir -p "$out"
     mpirun -np "$np" $lmp -in in.dense -var out "$out" -var ramp 0 -var deposit "${BCM_POUR_STEPS:-6000}" \
-      -var solver "order forward groups 20 sweeps 4000 tol $tol" -log "$out/log.lammps" -screen none
+      -var settle "$settle" -var solver "order forward groups 20 sweeps 4000 tol $tol" -log "$out/log.lammps" -screen none
     h=$(awk '/^mean height/ {print $3}' "$out/summary")
     heights="$heights $h"
     echo "$np ranks, tol $tol: mean cell height $h m"
     python3 summarize.py "$out" | grep -E "deposition:|deepest" | sed 's/^ */    /'
     [ "$settle" -gt 0 ] || continue
-    mkdir -p "$out/rest"
-    mpirun -np "$np" $lmp -in in.settle -var sample "$out/deposited.restart" -var tol "$tol" -var out "$out/rest" \
-      -var steps "$settle" -log "$out/rest/log.lammps" -screen none
-    rest="$rest $(awk '{print $3}' "$out/rest/summary")"
-    echo "    at rest, $settle steps later: $(cat "$out/rest/summary")"
+    rest="$rest $(awk '/^at rest:/ {print $5}' "$out/summary")"
+    echo "    $settle steps later, $(grep '^at rest:' "$out/summary")"
   done
   spread "$np ranks, end of the deposition" $heights
   [ -z "$rest" ] || spread "$np ranks, at rest" $rest
