@@ -8,7 +8,9 @@
 #   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2 4; about 3 hours on 2 cores)
 # BCM_POUR_STEPS and BCM_SETTLE_STEPS shorten the pours and their settling (a check of the
 # script, not of the scatter; BCM_SETTLE_STEPS=0 leaves the settling out); BCM_POUR_TOLS
-# gives other tolerances, e.g. "2.88e-5 2.91e-5 2.94e-5 2.97e-5 3e-5 3.03e-5 3.06e-5 3.09e-5".
+# gives other tolerances, e.g. "2.88e-5 2.91e-5 2.94e-5 2.97e-5 3e-5 3.03e-5 3.06e-5 3.09e-5";
+# BCM_POUR_ORDER another sweep order (fix bcm/nscd order: forward, the default, alternate, random,
+# random/cell).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 lmp=${1:-$("$here/../../../tools/build.sh" | tail -n 1)}
@@ -17,6 +19,7 @@ ranks=${*:-1 2 4}
 cd "$here"
 tols=${BCM_POUR_TOLS:-"0.96e-4 0.97e-4 0.98e-4 0.99e-4 1e-4 1.01e-4 1.02e-4 1.03e-4"}
 settle=${BCM_SETTLE_STEPS:-4000}
+order=${BCM_POUR_ORDER:-forward}
 spread() {    # label heights...: their mean, standard deviation and range
   echo "${@:2}" | awk -v label="$1" '{n = NF; for (i = 1; i <= n; i++) {s += $i; if (i == 1 || $i < lo) lo = $i; if (i == 1 || $i > hi) hi = $i}
     m = s / n; for (i = 1; i <= n; i++) v += ($i - m)^2
@@ -26,12 +29,13 @@ for np in $ranks; do
   heights="" rest=""
   for tol in $tols; do
     out="pour_np${np}_tol$tol"
+    [ "$order" = forward ] || out="pour_${order//\//_}_np${np}_tol$tol"
     rm -rf "$out" && mkdir -p "$out"
     mpirun -np "$np" $lmp -in in.dense -var out "$out" -var ramp 0 -var deposit "${BCM_POUR_STEPS:-6000}" \
-      -var settle "$settle" -var solver "order forward groups 20 sweeps 4000 tol $tol" -log "$out/log.lammps" -screen none
+      -var settle "$settle" -var solver "order $order groups 20 sweeps 4000 tol $tol" -log "$out/log.lammps" -screen none
     h=$(awk '/^mean height/ {print $3}' "$out/summary")
     heights="$heights $h"
-    echo "$np ranks, tol $tol: mean cell height $h m"
+    echo "$np ranks, order $order, tol $tol: mean cell height $h m"
     python3 summarize.py "$out" | grep -E "deposition:|deepest" | sed 's/^ */    /'
     [ "$settle" -gt 0 ] || continue
     rest="$rest $(awk '/^at rest:/ {print $5}' "$out/summary")"
