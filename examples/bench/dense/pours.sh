@@ -3,8 +3,7 @@
 # 1e-4, on each rank count, each then gone on with until the pile is at rest (in.dense's settle,
 # 4000 more steps); prints each pour's mean cell height at the end of in.dense's deposition and at
 # rest (and what summarize.py says of its bonds and convergence), then per rank count the mean,
-# standard deviation and range of both heights (doc/Howto_bcm.rst, "Bond stiffness", the dense
-# benchmark).
+# standard deviation and range of both heights (doc/Howto_bcm.rst, "Dense benchmark").
 #   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2 4; about 3 hours on 2 cores)
 # BCM_POUR_STEPS and BCM_SETTLE_STEPS shorten the pours and their settling (a check of the
 # script, not of the scatter; BCM_SETTLE_STEPS=0 leaves the settling out); BCM_POUR_TOLS
@@ -20,6 +19,8 @@ cd "$here"
 tols=${BCM_POUR_TOLS:-"0.96e-4 0.97e-4 0.98e-4 0.99e-4 1e-4 1.01e-4 1.02e-4 1.03e-4"}
 settle=${BCM_SETTLE_STEPS:-4000}
 order=${BCM_POUR_ORDER:-forward}
+tag=""    # in the output folders' names: the order, where it is not the default
+[ "$order" = forward ] || tag="${order//\//_}_"
 spread() {    # label heights...: their mean, standard deviation and range
   echo "${@:2}" | awk -v label="$1" '{n = NF; for (i = 1; i <= n; i++) {s += $i; if (i == 1 || $i < lo) lo = $i; if (i == 1 || $i > hi) hi = $i}
     m = s / n; for (i = 1; i <= n; i++) v += ($i - m)^2
@@ -28,8 +29,7 @@ spread() {    # label heights...: their mean, standard deviation and range
 for np in $ranks; do
   heights="" rest=""
   for tol in $tols; do
-    out="pour_np${np}_tol$tol"
-    [ "$order" = forward ] || out="pour_${order//\//_}_np${np}_tol$tol"
+    out="pour_${tag}np${np}_tol$tol"
     rm -rf "$out" && mkdir -p "$out"
     mpirun -np "$np" $lmp -in in.dense -var out "$out" -var ramp 0 -var deposit "${BCM_POUR_STEPS:-6000}" \
       -var settle "$settle" -var solver "order $order groups 20 sweeps 4000 tol $tol" -log "$out/log.lammps" -screen none
