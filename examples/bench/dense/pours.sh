@@ -8,8 +8,9 @@
 # BCM_POUR_STEPS and BCM_SETTLE_STEPS shorten the pours and their settling (a check of the
 # script, not of the scatter; BCM_SETTLE_STEPS=0 leaves the settling out); BCM_POUR_TOLS
 # gives other tolerances, e.g. "2.88e-5 2.91e-5 2.94e-5 2.97e-5 3e-5 3.03e-5 3.06e-5 3.09e-5";
-# BCM_POUR_ORDER another sweep order (fix bcm/nscd order: forward, the default, alternate, random,
-# random/cell).
+# BCM_POUR_ORDER the sweep order (fix bcm/nscd order): random, the default, where 1, 2 and 4
+# ranks come to rest at the same height; forward, in.dense's, where 2 and 4 ranks do not; alternate,
+# random/cell.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 lmp=${1:-$("$here/../../../tools/build.sh" | tail -n 1)}
@@ -18,9 +19,9 @@ ranks=${*:-1 2 4}
 cd "$here"
 tols=${BCM_POUR_TOLS:-"0.96e-4 0.97e-4 0.98e-4 0.99e-4 1e-4 1.01e-4 1.02e-4 1.03e-4"}
 settle=${BCM_SETTLE_STEPS:-4000}
-order=${BCM_POUR_ORDER:-forward}
+order=${BCM_POUR_ORDER:-random}
 tag=""    # in the output folders' names: the order, where it is not the default
-[ "$order" = forward ] || tag="${order//\//_}_"
+[ "$order" = random ] || tag="${order//\//_}_"
 spread() {    # label heights...: their mean, standard deviation and range
   echo "${@:2}" | awk -v label="$1" '{n = NF; for (i = 1; i <= n; i++) {s += $i; if (i == 1 || $i < lo) lo = $i; if (i == 1 || $i > hi) hi = $i}
     m = s / n; for (i = 1; i <= n; i++) v += ($i - m)^2
