@@ -4,7 +4,7 @@
 # 4000 more steps); prints each pour's mean cell height at the end of in.dense's deposition and at
 # rest (and what summarize.py says of its bonds and convergence), then per rank count the mean,
 # standard deviation and range of both heights (doc/Howto_bcm.rst, "Dense benchmark").
-#   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2 4; about 3 hours on 2 cores)
+#   examples/bench/dense/pours.sh [lmp] [ranks...]     (default: 1 2 4; about 5 hours on 2 cores)
 # BCM_POUR_STEPS and BCM_SETTLE_STEPS shorten the pours and their settling (a check of the
 # script, not of the scatter; BCM_SETTLE_STEPS=0 leaves the settling out); BCM_POUR_TOLS
 # gives other tolerances, e.g. "2.88e-5 2.91e-5 2.94e-5 2.97e-5 3e-5 3.03e-5 3.06e-5 3.09e-5";
