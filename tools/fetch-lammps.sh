@@ -24,7 +24,15 @@ fi
 cache=${BCM_CACHE:-$HOME/.cache/bcm-lammps}
 mkdir -p "$cache"
 tree="$cache/lammps-$pkgver"
-if [ -f "$tree/.bcm-unpacked" ]; then echo "$tree"; exit 0; fi
+# One upstream bug mended in the unpacked tree: MyPoolChunk::size() takes a page's chunk size
+# from the per-bin array by the page's index, out of bounds once a pool has more pages than
+# bins, so the "Per MPI rank memory allocation" LAMMPS prints with atom style body comes out
+# negative or absurd from a few thousand cells on. The page's own bin gives the size.
+mend() {
+  local f="$1/src/my_pool_chunk.cpp" old='chunkperpage *\* *chunksize\[i\]'
+  if grep -Eq "$old" "$f"; then sed -i -E "s/$old/chunkperpage * chunksize[whichbin[i]]/" "$f"; fi
+}
+if [ -f "$tree/.bcm-unpacked" ]; then mend "$tree"; echo "$tree"; exit 0; fi
 
 tarball="$cache/$file"
 verify() { echo "$sha  $1" | sha256sum -c --status; }
@@ -70,5 +78,6 @@ else
   mv "$tree.part" "$tree"
 fi
 [ -d "$tree/cmake" ] && [ -d "$tree/src" ] || { echo "fetch-lammps: no cmake/ and src/ in $tree" >&2; exit 1; }
+mend "$tree"
 touch "$tree/.bcm-unpacked"
 echo "$tree"
