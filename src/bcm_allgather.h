@@ -8,6 +8,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -24,6 +25,18 @@ inline std::vector<double> bcm_allgather(const std::vector<double> &mine, MPI_Co
   std::vector<double> all(std::size_t(offsets[nprocs - 1] + counts[nprocs - 1]));
   MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, world);
   return all;
+}
+
+// the sum of every rank's values, the same bits whatever the atoms' order and their ranks: the
+// values gathered and added in increasing order (a sum that sets a model constant, such as
+// the default bond stiffness or a wall's mass, must not change when a restart reorders the atoms)
+inline double bcm_sum_all(const std::vector<double> &mine, MPI_Comm world)
+{
+  std::vector<double> all = bcm_allgather(mine, world);
+  std::sort(all.begin(), all.end());
+  double sum = 0.0;
+  for (double x : all) sum += x;
+  return sum;
 }
 
 }    // namespace LAMMPS_NS

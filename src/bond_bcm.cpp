@@ -5,6 +5,8 @@
 
 #include "bond_bcm.h"
 
+#include "bcm_allgather.h"
+
 #include "atom.h"
 #include "body_bcm_cell.h"
 #include "comm.h"
@@ -152,11 +154,12 @@ void BondBCM::init_style()
   const double need = 2.0 * rmax_all + neighbor->skin;
   if (comm->cutghostuser < need) comm->cutghostuser = need;
   // the mean cell diameter sets the default stiffness (the cell's bounding radius as its size)
-  double sum[2] = {0.0, 0.0}, sum_all[2];
+  std::vector<double> diameters;
   for (int i = 0; i < atom->nlocal; i++)
-    if (atom->body[i] >= 0) sum[0] += 2.0 * atom->radius[i], sum[1] += 1.0;
-  MPI_Allreduce(sum, sum_all, 2, MPI_DOUBLE, MPI_SUM, world);
-  if (sum_all[1] > 0.0) length = sum_all[0] / sum_all[1];
+    if (atom->body[i] >= 0) diameters.push_back(2.0 * atom->radius[i]);
+  bigint n = bigint(diameters.size()), n_all;
+  MPI_Allreduce(&n, &n_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (n_all > 0) length = bcm_sum_all(diameters, world) / double(n_all);
 }
 
 double BondBCM::normal_stiffness(int type) const

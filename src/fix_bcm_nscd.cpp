@@ -11,7 +11,9 @@
 
 #include "atom.h"
 #include "atom_vec_body.h"
+#include "bcm_allgather.h"
 #include "bcm_grain_bonds.h"
+#include "bcm_rank_cuts.h"
 #include "bcm_rank_exchange.h"
 #include "bcm_walls.h"
 #include "body_bcm_cell.h"
@@ -105,6 +107,7 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
 
   exchange = std::make_unique<BCMRankExchange>(lmp, this, *walls);
   grain_bonds = std::make_unique<BCMGrainBonds>(lmp, this);
+  cuts = std::make_unique<BCMRankCuts>(lmp);
   time_integrate = 1;
   force_reneighbor = 1;
   next_reneighbor = -1;
@@ -191,7 +194,7 @@ void FixBCMNSCD::post_constructor()
 
 int FixBCMNSCD::setmask()
 {
-  return POST_FORCE | FINAL_INTEGRATE | POST_RUN;
+  return PRE_EXCHANGE | POST_FORCE | FINAL_INTEGRATE | POST_RUN;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -216,6 +219,11 @@ void FixBCMNSCD::init()
       after = true;
       continue;
     }
+    // before ours, fix balance rebalances from LAMMPS's regular grid at the start of the run and
+    // rounds the positions, before the restart file's cuts are put back
+    if (!after && cuts->restorable() && utils::strmatch(fix->style, "^balance"))
+      error->warning(FLERR, "Fix {} (balance) is defined before fix bcm/nscd: the run does not go on from the restart "
+                     "file bit for bit; define it after", fix->id);
     if (fix->time_integrate && (fix->groupbit & groupbit))
       error->all(FLERR, "Fix bcm/nscd and fix {} ({}) both integrate the same atoms", fix->id, fix->style);
     if (after && (fix->setmask() & POST_FORCE))
@@ -224,12 +232,16 @@ void FixBCMNSCD::init()
   }
 
   // largest cell and total mass: the neighbour cutoff, the default alert distance and wall mass
-  double rmax = 0.0, mass = 0.0;
+  double rmax = 0.0;
+  std::vector<double> masses;
   for (int i = 0; i < atom->nlocal; i++)
-    if ((atom->mask[i] & groupbit) && atom->body[i] >= 0) rmax = std::max(rmax, atom->radius[i]), mass += atom->rmass[i];
-  double rmax_all, mass_all;
+    if ((atom->mask[i] & groupbit) && atom->body[i] >= 0) {
+      rmax = std::max(rmax, atom->radius[i]);
+      masses.push_back(atom->rmass[i]);
+    }
+  double rmax_all;
   MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(&mass, &mass_all, 1, MPI_DOUBLE, MPI_SUM, world);
+  const double mass_all = bcm_sum_all(masses, world);
   if (rmax_all <= 0.0) error->all(FLERR, "Fix bcm/nscd group has no cells");
   if (settings.alert < 0.0) settings.alert = 0.02 * rmax_all;
   walls->init(mass_all);
@@ -246,6 +258,12 @@ void FixBCMNSCD::init()
 void FixBCMNSCD::init_list(int, NeighList *ptr)
 {
   list = ptr;
+}
+
+// the ranks' cuts of a restart file, put back before LAMMPS exchanges the atoms
+void FixBCMNSCD::setup_pre_exchange()
+{
+  cuts->apply(id);
 }
 
 void FixBCMNSCD::setup(int)
@@ -361,8 +379,6 @@ void FixBCMNSCD::setup_bodies()
 
 bcm::NlgsResult FixBCMNSCD::solve()
 {
-  const int nall = atom->nlocal + atom->nghost;
-  const tagint *tag = atom->tag;
   exchange->prefer_gauss_seidel(settings.gauss_seidel);
   exchange->split_masses(contacts);
   // Jacobi between ranks: a block's copy on each of k ranks has 1/k of its stiffness as of its mass
@@ -374,18 +390,11 @@ bcm::NlgsResult FixBCMNSCD::solve()
   exchange->set_blocks(blocks);
   bcm::prepare_points(contacts, bodies, &blocks, settings.regularize);
 
-  // the order of points is that of their (tag, tag) pairs, not of local indices: the same
-  // physics whatever the atom order (sorting, restarts)
-  std::vector<std::pair<tagint, tagint>> keys(contacts.size());
-  for (std::size_t k = 0; k < contacts.size(); k++) {
-    const auto &c = contacts[k];
-    keys[k] = {c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1), tag[c.b]};
-  }
+  // the points this rank sweeps, in the order of their (tag, tag) pairs (sort_points())
   std::vector<int> order;
   order.reserve(contacts.size());
   for (int k = 0; k < int(contacts.size()); k++)
     if (copy_share(contacts[k]) > 0.0) order.push_back(k);
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return keys[x] < keys[y]; });
 
   bcm::apply_warm_start(contacts, bodies, *exchange, &blocks);
 
@@ -607,12 +616,18 @@ void FixBCMNSCD::unpack_reverse_comm(int n, int *list_, double *buf)
   exchange->unpack_reverse(n, list_, buf);
 }
 
-// global state: the non-converged count and the walls
+// global state: the non-converged count, the energy account, the walls and the ranks' cuts. The
+// leading -2 names this layout; files without it (the first number a count >= 0) hold no cuts
 void FixBCMNSCD::write_restart(FILE *fp)
 {
-  std::vector<double> buf = {double(nonconverged), energy.external, energy.walls, energy.dissipated,
+  // a bond's corners pair each corner of a's face with b's nearest vertex in the pose they are
+  // first needed in; a run that goes on from this file finds them at its first step, so this
+  // one finds them again then too (near-coincident vertices can tip the pairing)
+  bond_corners.clear();
+  std::vector<double> buf = {-2.0, double(nonconverged), energy.external, energy.walls, energy.dissipated,
                              energy.elastic, energy.released};
   walls->pack_restart(buf);
+  cuts->pack(buf);
   if (comm->me == 0) {
     const int size = int(buf.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -623,10 +638,13 @@ void FixBCMNSCD::write_restart(FILE *fp)
 void FixBCMNSCD::restart(char *buf)
 {
   auto *d = reinterpret_cast<double *>(buf);
+  const bool with_cuts = d[0] < 0.0;
+  if (with_cuts) d++;
   nonconverged = bigint(d[0]);
   energy.external = d[1], energy.walls = d[2], energy.dissipated = d[3];
   energy.elastic = d[4], energy.released = d[5];
-  walls->unpack_restart(d + 6);
+  const int n = walls->unpack_restart(d + 6);
+  if (with_cuts) cuts->unpack(d + 6 + n);
 }
 
 double FixBCMNSCD::memory_usage()

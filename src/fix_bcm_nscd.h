@@ -41,6 +41,7 @@ class FixBCMNSCD : public Fix {
   int setmask() override;
   void init() override;
   void init_list(int, class NeighList *) override;
+  void setup_pre_exchange() override;
   void setup(int) override;
   void post_force(int) override;
   void final_integrate() override;
@@ -79,6 +80,7 @@ class FixBCMNSCD : public Fix {
   std::unique_ptr<class BCMWalls> walls;
   std::unique_ptr<class BCMRankExchange> exchange;
   std::unique_ptr<class BCMGrainBonds> grain_bonds;
+  std::unique_ptr<class BCMRankCuts> cuts;    // the sub-domains a restart file was written on
   class FixBCMContactHistory *history;
   class BodyBCMCell *cells;
   class BondBCM *bond;    // bond_style bcm, or none
@@ -165,6 +167,7 @@ class FixBCMNSCD : public Fix {
   void setup_bodies();
   void detect();
   void detect_bonds();
+  void sort_points();
   void add_contacts(int a, int b, const bcm::ContactManifold &m, int owner_local, tagint other, double mu);
   void add_bond_points(const bcm::BondFace &face, int owner_local, tagint other, const BondInfo &bi);
   bool bonded(int i, tagint t) const;

@@ -5,21 +5,22 @@
 
 namespace bcm {
 
-BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb)
+BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb, const ConvexBody *a_frame)
 {
   BondCorners c;
   c.fa = fa;
   c.fb = fb;
-  const std::vector<int> &face = a.faces[fa];
+  const ConvexBody &chooser = a_frame ? *a_frame : a;    // the same vertices, faces and order
+  const std::vector<int> &face = chooser.faces[fa];
   // with every gap 0, reduce_to_four chooses by the face's shape alone
   thread_local std::vector<ContactPoint> pts;    // kept from call to call: no allocation per bond
   pts.clear();
-  for (int v : face) pts.push_back({a.vertices[v], 0.0});
-  c.npoints = reduce_to_four(pts.data(), int(pts.size()), a.normal[fa]);
+  for (int v : face) pts.push_back({chooser.vertices[v], 0.0});
+  c.npoints = reduce_to_four(pts.data(), int(pts.size()), chooser.normal[fa]);
   for (int k = 0; k < c.npoints; k++) {
     // a kept point is one of the face's vertices, copied bit for bit
     for (int v : face)
-      if (a.vertices[v] == pts[k].x) c.va[k] = v;
+      if (chooser.vertices[v] == pts[k].x) c.va[k] = v;
     // b's vertex nearest to it: the same vertex of the tessellation
     const Vec3 &xa = a.vertices[c.va[k]];
     int w = b.faces[fb][0];

@@ -105,3 +105,44 @@ TEST(BondFace, TheSameCornersCarryTheBondHoweverItOpens)
     EXPECT_GT(largest - smallest, 1e-5);    // the face did open unevenly
   }
 }
+
+TEST(BondFace, CornersChosenInTheBodyFrameDoNotDependOnThePose)
+{
+  // a regular hexagon has several sets of 4 corners spanning the same area: which one the
+  // placed face gives is round-off, so the choice is made on the cell in its body frame
+  std::vector<Vec3> pa, pb;
+  for (int k = 0; k < 6; k++) {
+    const double t = 2.0 * M_PI * k / 6.0;
+    for (const double x : {-1.0, 0.0}) pa.emplace_back(x, std::cos(t), std::sin(t));
+    for (const double x : {0.0, 1.0}) pb.emplace_back(x, std::cos(t), std::sin(t));
+  }
+  const ConvexBody a0 = convex_body(convex_hull(pa), Vec3(-0.5, 0.0, 0.0));
+  const ConvexBody b0 = convex_body(convex_hull(pb), Vec3(0.5, 0.0, 0.0));
+  const int fa = face_with_normal(a0, Vec3::UnitX()), fb = face_with_normal(b0, -Vec3::UnitX());
+  ASSERT_GE(fa, 0);
+  ASSERT_GE(fb, 0);
+  const BondCorners reference = bond_corners(a0, fa, b0, fb);
+  ASSERT_EQ(reference.npoints, 4);
+  int differ_placed = 0;
+  for (int n = 0; n < 200; n++) {
+    // the pair turned and moved together: the same bond in another pose
+    const Quat q = Quat(Eigen::AngleAxisd(0.1 + 0.37 * n, Vec3(1.0, 0.3 * n, -0.7).normalized()));
+    const Vec3 x(1e-3 * n, -2e-3 * n, 3e-3);
+    ConvexBody a, b;
+    place(a0, q.toRotationMatrix(), x, a);
+    place(b0, q.toRotationMatrix(), x, b);
+    const BondCorners framed = bond_corners(a, fa, b, fb, &a0), placed = bond_corners(a, fa, b, fb);
+    bool same = true;
+    for (int k = 0; k < 4; k++) {
+      EXPECT_EQ(framed.va[k], reference.va[k]);
+      EXPECT_EQ(framed.vb[k], reference.vb[k]);
+      // b's vertex is the one coincident with a's in this pose
+      EXPECT_LT((a.vertices[framed.va[k]] - b.vertices[framed.vb[k]]).norm(), 1e-12);
+      same = same && placed.va[k] == reference.va[k];
+    }
+    differ_placed += !same;
+  }
+  // the placed face alone tips the tie in some poses (what the body frame is for)
+  std::printf("[ corners ] the placed face chose other corners in %d of 200 poses\n", differ_placed);
+  EXPECT_GT(differ_placed, 0);
+}

@@ -497,11 +497,11 @@ TEST_F(BondBCMTest, CompactionExampleWritesWhatItsComputesGive)
 // examples/compaction/in.compaction shrunk as above, with restart files in stage 3: a run that
 // goes on from the one at step 20 ends where the uninterrupted run ends, and so does stage 3 run
 // again from the assembly's restart file (-var from). On 1 rank only: the
-// cuts between ranks are not in a restart file, so on 2 ranks the run that goes on takes
-// another path within the tolerance
+// the run that goes on from a restart file of stage 3 repeats the uninterrupted one: on one
+// rank always; on several here, as the file holds the ranks' cuts and, in this small sample,
+// no cell changes rank at the restart (see doc/fix_bcm_nscd.rst, "Restart")
 TEST_F(BondBCMTest, CompactionExampleGoesOnFromItsRestartFileAsTheRunDid)
 {
-  if (nprocs > 1) GTEST_SKIP() << "the cuts between ranks are not in a restart file";
   const std::string out = prefix + "compaction_resume";
   const std::string vars = "variable N index 8\nvariable assemble index 200\nvariable load index 40\n"
                            "variable every index 10\nvariable restart index 20\nvariable out index " + out + "\n";
@@ -546,7 +546,10 @@ TEST_F(BondBCMTest, CompactionExampleGoesOnFromItsRestartFileAsTheRunDid)
   const std::string again = prefix + "compaction_from";
   run("clear\nvariable resume delete\nvariable resume index none\nvariable out delete\nvariable out index " + again +
       "\nvariable from delete\nvariable from index " + out + "\n" + vars + "include " BCM_EXAMPLES_DIR "/compaction/in.compaction");
-  expect_its_end("from the assembly");
+  // on several ranks this run starts on LAMMPS's regular grid: the assembly's cuts are in the
+  // data of its fix, which stage 3 does not take up, so the lid ends within the tolerance
+  if (nprocs == 1) expect_its_end("from the assembly");
+  else EXPECT_NEAR(eq("f_nscd[24]"), lid, 1e-6 * lid);
   EXPECT_EQ(count_lines(again + "/compaction.csv"), std::make_pair(1, 5));
   // its own restart files can be gone on from in its folder: the walls of stage 3 are there too
   auto text = [](const std::string &file) {

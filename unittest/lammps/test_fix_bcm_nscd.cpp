@@ -2,6 +2,7 @@
 // rest, sliding on an incline, a stack, a plastic impact), a poured pile (rest, containment,
 // interpenetration, a stress-controlled lid, the same packing on 1, 2 and 4 ranks) and restarts.
 #include "atom.h"
+#include "comm.h"
 #include "atom_vec_body.h"
 #include "body_bcm_cell.h"
 #include "input.h"
@@ -19,6 +20,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -415,6 +417,69 @@ TEST_F(FixNSCDTest, RestartContinuesIdentically)
   EXPECT_LT(max_dx(a, b), 1e-12);
   EXPECT_DOUBLE_EQ(vec(8 + 5 * 3), lid_a);
   EXPECT_NEAR(vec(8 + 5 * 3 + 2), force_a, 1e-9 * std::fabs(force_a) + 1e-12);
+}
+
+// LAMMPS reorders the atoms (its spatial sort, migrations, restarts); the points are taken in
+// the order of their cells' IDs, so glued grains (blocks of 10 cells, their K assembled from the
+// points) settle into a box bit for bit the same whether the atoms are sorted or not
+TEST_F(FixNSCDTest, GluedGrainsMoveTheSameWhateverTheAtomOrder)
+{
+  auto settle = [&](const std::string &sort) {
+    run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
+        "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n" + sort +
+        "\nregion box block 0 0.0025 0 0.0025 0 0.005\n"
+        "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
+        "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
+        "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
+        "spacing 0.00125\nbond_style bcm\nbond_coeff 1 1e6 1e6\n"
+        "neighbor 0.0001 bin\nneigh_modify every 1 delay 0 check no\n"
+        "fix g all gravity 9.81 vector 0 0 -1\n"
+        "fix nscd all bcm/nscd mu 0.4 tol 1e-4 order random wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 "
+        "wall ylo fixed 0 wall yhi fixed 0.0025\ntimestep 2e-5\nrun 300 post no");
+    return state();
+  };
+  // whether this rank's cells are stored in the order of their IDs
+  auto in_id_order = [&] { return std::is_sorted(lmp->atom->tag, lmp->atom->tag + lmp->atom->nlocal); };
+  const auto unsorted = settle("atom_modify sort 0 0.0");
+  if (nprocs == 1) EXPECT_TRUE(in_id_order());    // as created (on several ranks, as migrated)
+  // sorted into bins of a fifth of a cell at every step (the lists are rebuilt every step)
+  const auto sorted = settle("atom_modify sort 1 0.00015");
+  int reordered = !in_id_order(), any = 0;
+  MPI_Allreduce(&reordered, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  EXPECT_EQ(any, 1);
+  ASSERT_EQ(unsorted.size(), 80u);
+  ASSERT_EQ(sorted.size(), 80u);
+  double moved = 0.0;
+  for (const auto &[tag, c] : sorted) moved = std::max(moved, std::fabs(c.v[2]));
+  EXPECT_GT(moved, 1e-3);    // still falling or settling: the points are in play
+  EXPECT_EQ(max_dx(unsorted, sorted), 0.0);
+}
+
+// fix balance moves the ranks' cuts during a run; a restart puts them back, or the ranks would
+// sweep other sets of points in their phases. The balance stops at step 150 (fix balance itself
+// rebalances at the start of every run, which rounds the positions: see the fix's doc page)
+TEST_F(FixNSCDTest, RestartPutsBackTheRanksCuts)
+{
+  const std::string setup = lid_pile_setup(), balance = "fix lb all balance 40 1.0 shift z 10 1.0\n";
+  const std::string fixes = lid_pile_fixes("order random seed 3");
+  run(setup + balance + fixes + "run 150 post no\nunfix lb\nrun 100 post no");
+  const auto a = state();
+  const double lid_a = vec(8 + 5 * 3);
+  const std::string file = prefix + "balanced.restart";
+  run("clear\n" + setup + balance + fixes + "run 150 post no\nwrite_restart " + file);
+  run("clear\nread_restart " + file + "\ncomm_modify vel yes\n" + fixes + "run 100 post no");
+  const auto b = state();
+  // the balance had moved the cuts off the regular grid
+  bool moved = false;
+  const double *split[3] = {lmp->comm->xsplit, lmp->comm->ysplit, lmp->comm->zsplit};
+  for (int d = 0; d < 3; d++)
+    for (int k = 1; k < lmp->comm->procgrid[d]; k++)
+      moved = moved || std::fabs(split[d][k] - double(k) / lmp->comm->procgrid[d]) > 1e-3;
+  EXPECT_EQ(moved, nprocs > 1);
+  ASSERT_EQ(a.size(), b.size());
+  if (me == 0) std::fprintf(stderr, "[ balance ] largest difference after the restart %.3g\n", max_dx(a, b));
+  EXPECT_LT(max_dx(a, b), 1e-12);
+  EXPECT_DOUBLE_EQ(vec(8 + 5 * 3), lid_a);
 }
 
 // fix_modify changes the solver between runs as a restart with the new keywords would: the
