@@ -21,6 +21,16 @@ int face_with_normal(const ConvexBody &b, const Vec3 &n)
     if (b.normal[f].dot(n) > 0.999) return int(f);
   return -1;
 }
+// a prism of unit length along x from x0, on a regular hexagon of unit radius turned by phase
+ConvexBody hexagonal_prism(double x0, double phase)
+{
+  std::vector<Vec3> p;
+  for (int k = 0; k < 6; k++) {
+    const double t = 2.0 * M_PI * k / 6.0 + phase;
+    for (const double x : {x0, x0 + 1.0}) p.emplace_back(x, std::cos(t), std::sin(t));
+  }
+  return convex_body(convex_hull(p), Vec3(x0 + 0.5, 0.0, 0.0));
+}
 }    // namespace
 
 TEST(BondFace, CornersOfTheSharedFace)
@@ -69,14 +79,7 @@ TEST(BondFace, TheSameCornersCarryTheBondHoweverItOpens)
   // two hexagonal prisms glued on a hexagon in the plane x = 0: 4 of its 6 corners carry the
   // bond; b turned about the y axis opens the face unevenly, and the same 4 still carry it, each
   // apart from a's by the turn's displacement of that corner
-  std::vector<Vec3> pa, pb;
-  for (int k = 0; k < 6; k++) {
-    const double t = 2.0 * M_PI * k / 6.0 + 0.1;
-    for (const double x : {-1.0, 0.0}) pa.emplace_back(x, std::cos(t), std::sin(t));
-    for (const double x : {0.0, 1.0}) pb.emplace_back(x, std::cos(t), std::sin(t));
-  }
-  const ConvexBody a = convex_body(convex_hull(pa), Vec3(-0.5, 0.0, 0.0));
-  const ConvexBody b0 = convex_body(convex_hull(pb), Vec3(0.5, 0.0, 0.0));
+  const ConvexBody a = hexagonal_prism(-1.0, 0.1), b0 = hexagonal_prism(0.0, 0.1);
   const int fa = face_with_normal(a, Vec3::UnitX()), fb = face_with_normal(b0, -Vec3::UnitX());
   ASSERT_GE(fa, 0);
   ASSERT_GE(fb, 0);
@@ -110,14 +113,7 @@ TEST(BondFace, CornersChosenInTheBodyFrameDoNotDependOnThePose)
 {
   // a regular hexagon has several sets of 4 corners spanning the same area: which one the
   // placed face gives is round-off, so the choice is made on the cell in its body frame
-  std::vector<Vec3> pa, pb;
-  for (int k = 0; k < 6; k++) {
-    const double t = 2.0 * M_PI * k / 6.0;
-    for (const double x : {-1.0, 0.0}) pa.emplace_back(x, std::cos(t), std::sin(t));
-    for (const double x : {0.0, 1.0}) pb.emplace_back(x, std::cos(t), std::sin(t));
-  }
-  const ConvexBody a0 = convex_body(convex_hull(pa), Vec3(-0.5, 0.0, 0.0));
-  const ConvexBody b0 = convex_body(convex_hull(pb), Vec3(0.5, 0.0, 0.0));
+  const ConvexBody a0 = hexagonal_prism(-1.0, 0.0), b0 = hexagonal_prism(0.0, 0.0);
   const int fa = face_with_normal(a0, Vec3::UnitX()), fb = face_with_normal(b0, -Vec3::UnitX());
   ASSERT_GE(fa, 0);
   ASSERT_GE(fb, 0);
