@@ -390,11 +390,20 @@ bcm::NlgsResult FixBCMNSCD::solve()
   exchange->set_blocks(blocks);
   bcm::prepare_points(contacts, bodies, &blocks, settings.regularize);
 
-  // the points this rank sweeps, in the order of their (tag, tag) pairs (sort_points())
+  // the order of points is that of their (tag, tag) pairs, not of local indices: the same
+  // physics whatever the atom order (sorting, restarts)
+  const int nall = atom->nlocal + atom->nghost;
+  const tagint *tag = atom->tag;
+  std::vector<std::pair<tagint, tagint>> keys(contacts.size());
+  for (std::size_t k = 0; k < contacts.size(); k++) {
+    const auto &c = contacts[k];
+    keys[k] = {c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1), tag[c.b]};
+  }
   std::vector<int> order;
   order.reserve(contacts.size());
   for (int k = 0; k < int(contacts.size()); k++)
     if (copy_share(contacts[k]) > 0.0) order.push_back(k);
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return keys[x] < keys[y]; });
 
   bcm::apply_warm_start(contacts, bodies, *exchange, &blocks);
 

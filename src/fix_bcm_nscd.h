@@ -167,7 +167,6 @@ class FixBCMNSCD : public Fix {
   void setup_bodies();
   void detect();
   void detect_bonds();
-  void sort_points();
   void add_contacts(int a, int b, const bcm::ContactManifold &m, int owner_local, tagint other, double mu);
   void add_bond_points(const bcm::BondFace &face, int owner_local, tagint other, const BondInfo &bi);
   bool bonded(int i, tagint t) const;

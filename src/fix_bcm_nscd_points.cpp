@@ -24,7 +24,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 using namespace LAMMPS_NS;
 using bcm::Mat3;
@@ -200,33 +199,7 @@ void FixBCMNSCD::detect()
     }
   }
   if (bond) detect_bonds();
-  sort_points();
   MPI_Allreduce(&npairs, &last_contacts, 1, MPI_INT, MPI_SUM, world);
-}
-
-// the points in the order of their (tag, tag) pairs, the walls' first, each pair's as found: not
-// in that of the local indices, which LAMMPS's atom sort, a migration or a restart change. Every
-// sum over the points (the blocks' K, the warm start, the walls' forces) and the sweeps then take
-// them in the same order whatever the atom order, and a run goes on from a restart bit for bit
-void FixBCMNSCD::sort_points()
-{
-  const int nall = atom->nlocal + atom->nghost;
-  const tagint *tag = atom->tag;
-  std::vector<std::pair<tagint, tagint>> keys(contacts.size());
-  for (std::size_t k = 0; k < contacts.size(); k++) {
-    const auto &c = contacts[k];
-    keys[k] = {c.a < nall ? tag[c.a] : -tagint(c.a - nall + 1), tag[c.b]};
-  }
-  std::vector<int> perm(contacts.size());
-  std::iota(perm.begin(), perm.end(), 0);
-  std::stable_sort(perm.begin(), perm.end(), [&](int x, int y) { return keys[x] < keys[y]; });
-  std::vector<bcm::SolverContact> sorted_contacts;
-  std::vector<PointInfo> sorted_info;
-  sorted_contacts.reserve(contacts.size());
-  sorted_info.reserve(point_info.size());
-  for (int k : perm) sorted_contacts.push_back(contacts[k]), sorted_info.push_back(point_info[k]);
-  contacts.swap(sorted_contacts);
-  point_info.swap(sorted_info);
 }
 
 // an intact bond joins owned cell i and the cell with ID t: t is among i's 1-2 special partners
