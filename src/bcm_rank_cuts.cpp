@@ -69,8 +69,10 @@ void BCMRankCuts::apply(const char *fix_id)
   if (domain->triclinic) domain->x2lamda(atom->nlocal);
   domain->pbc();
   domain->reset_box();
-  if (domain->triclinic) domain->lamda2x(atom->nlocal);
-  if (domain->triclinic) domain->set_lamda_box();
+  if (domain->triclinic) {
+    domain->lamda2x(atom->nlocal);
+    domain->set_lamda_box();
+  }
   domain->set_local_box();
   if (domain->triclinic) domain->x2lamda(atom->nlocal);
   Irregular irregular(lmp);

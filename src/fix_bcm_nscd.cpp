@@ -379,6 +379,8 @@ void FixBCMNSCD::setup_bodies()
 
 bcm::NlgsResult FixBCMNSCD::solve()
 {
+  const int nall = atom->nlocal + atom->nghost;
+  const tagint *tag = atom->tag;
   exchange->prefer_gauss_seidel(settings.gauss_seidel);
   exchange->split_masses(contacts);
   // Jacobi between ranks: a block's copy on each of k ranks has 1/k of its stiffness as of its mass
@@ -392,8 +394,6 @@ bcm::NlgsResult FixBCMNSCD::solve()
 
   // the order of points is that of their (tag, tag) pairs, not of local indices: the same
   // physics whatever the atom order (sorting, restarts)
-  const int nall = atom->nlocal + atom->nghost;
-  const tagint *tag = atom->tag;
   std::vector<std::pair<tagint, tagint>> keys(contacts.size());
   for (std::size_t k = 0; k < contacts.size(); k++) {
     const auto &c = contacts[k];

@@ -496,10 +496,10 @@ TEST_F(BondBCMTest, CompactionExampleWritesWhatItsComputesGive)
 
 // examples/compaction/in.compaction shrunk as above, with restart files in stage 3: a run that
 // goes on from the one at step 20 ends where the uninterrupted run ends, and so does stage 3 run
-// again from the assembly's restart file (-var from). On 1 rank only: the
-// the run that goes on from a restart file of stage 3 repeats the uninterrupted one: on one
-// rank always; on several here, as the file holds the ranks' cuts and, in this small sample,
-// no cell changes rank at the restart (see doc/fix_bcm_nscd.rst, "Restart")
+// again from the assembly's restart file (-var from). The run that goes on repeats the
+// uninterrupted one on one rank always; on several here too, as the file holds the ranks' cuts
+// and, in this small sample, no cell changes rank at the restart (see doc/fix_bcm_nscd.rst,
+// "Restart")
 TEST_F(BondBCMTest, CompactionExampleGoesOnFromItsRestartFileAsTheRunDid)
 {
   const std::string out = prefix + "compaction_resume";
