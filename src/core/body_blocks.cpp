@@ -2,6 +2,7 @@
 #include "core/body_blocks.h"
 
 #include "core/delassus.h"
+#include "core/prefetch.h"
 #include "core/spd_inverse.h"
 #include "core/union_find.h"
 
@@ -155,6 +156,20 @@ void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vect
     BlockVector dv(n);
     block_response(blk.Kinv.data() + std::size_t(6 * slot[body]) * n, n, g.data(), dv.data());
     add_to_cells(blk.cells, dv, bodies);
+  }
+}
+
+void BodyBlocks::prefetch(const SolverContact &c, const std::vector<SolverBody> &bodies) const
+{
+  for (int body : {c.a, c.b}) {
+    prefetch_bytes(&bodies[body], sizeof(SolverBody), true);
+    const int bl = block_of(body);
+    if (bl < 0) continue;
+    const Block &blk = blocks[bl];
+    const std::size_t n = std::size_t(blk.Kinv.rows());
+    prefetch_bytes(blk.Kinv.data() + 6 * std::size_t(slot[body]) * n, 6 * n * sizeof(double));
+    // add_to_cells writes v and w, the first members of each of the block's cells
+    for (int cell : blk.cells) prefetch_bytes(&bodies[cell], 2 * sizeof(Vec3), true);
   }
 }
 

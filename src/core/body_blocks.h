@@ -40,6 +40,9 @@ class BodyBlocks {
   // impulse change dr (local) at point c: velocities of every cell of the blocks it touches,
   // the applied impulse of its two bodies (dp, dl)
   void apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies) const;
+  // ask the caches for what apply_impulse of point c will read and write: its bodies, the K^-1
+  // columns of the blocks it touches and their cells (core/prefetch.h)
+  void prefetch(const SolverContact &c, const std::vector<SolverBody> &bodies) const;
   // at the start of a step, before any contact impulse: the blocks' velocities that their
   // elastic points give
   void settle(const std::vector<SolverContact> &points, std::vector<SolverBody> &bodies) const;

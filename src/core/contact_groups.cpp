@@ -2,6 +2,7 @@
 #include "core/contact_groups.h"
 
 #include "core/body_blocks.h"
+#include "core/prefetch.h"
 
 #include <algorithm>
 #include <cmath>
@@ -173,8 +174,12 @@ QuadSums ContactGroups::sweep(std::vector<SolverContact> &points, const std::vec
   QuadSums q;
   QuadSums *qp = measured ? &q : nullptr;
   std::vector<Vec3> &u = scratch.u, &r0 = scratch.r0;
-  for (int gi : group_order) {
-    const Group &g = groups[gi];
+  // as bcm::sweep, two stages ahead: a group's first point, then what its update reads
+  const std::size_t ng = group_order.size(), ahead = PREFETCH_AHEAD;
+  for (std::size_t k = 0; k < ng; k++) {
+    if (k + 2 * ahead < ng) prefetch_bytes(&points[groups[group_order[k + 2 * ahead]].points[0]], sizeof(SolverContact));
+    if (k + ahead < ng) prefetch_point(points[groups[group_order[k + ahead]].points[0]], bodies, blocks);
+    const Group &g = groups[group_order[k]];
     const int m = int(g.points.size());
     if (m == 1) {
       update_point(points[g.points[0]], bodies, relax, blocks, qp);

@@ -2,6 +2,7 @@
 #include "core/nlgs.h"
 
 #include "core/body_blocks.h"
+#include "core/prefetch.h"
 
 #include <cmath>
 
@@ -77,13 +78,29 @@ void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double rela
   apply_point_impulse(c, r - r0, bodies, blocks);
 }
 
+void prefetch_point(const SolverContact &c, const std::vector<SolverBody> &bodies, const BodyBlocks *blocks)
+{
+  if (blocks && blocks->touches(c)) {
+    blocks->prefetch(c, bodies);
+    return;
+  }
+  prefetch_bytes(&bodies[c.a], sizeof(SolverBody), true);
+  prefetch_bytes(&bodies[c.b], sizeof(SolverBody), true);
+}
+
 QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &order, std::vector<SolverBody> &bodies,
                double relax, const BodyBlocks *blocks, bool measured)
 {
   QuadSums q;
   QuadSums *qp = measured ? &q : nullptr;
-  for (int k : order)
-    if (!(blocks && blocks->solves(contacts[k]))) update_point(contacts[k], bodies, relax, blocks, qp);
+  // two stages ahead: the point itself, then (once it is in the cache) what its update reads
+  const std::size_t n = order.size(), ahead = PREFETCH_AHEAD;
+  for (std::size_t i = 0; i < n; i++) {
+    if (i + 2 * ahead < n) prefetch_bytes(&contacts[order[i + 2 * ahead]], sizeof(SolverContact));
+    if (i + ahead < n) prefetch_point(contacts[order[i + ahead]], bodies, blocks);
+    SolverContact &c = contacts[order[i]];
+    if (!(blocks && blocks->solves(c))) update_point(c, bodies, relax, blocks, qp);
+  }
   return q;
 }
 

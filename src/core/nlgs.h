@@ -90,6 +90,12 @@ void add_point_update(QuadSums &q, const SolverContact &c, const Vec3 &r0);
 void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double relax, const BodyBlocks *blocks,
                   QuadSums *q);
 
+// how many points ahead a sweep asks for what their updates read (doc/Howto_bcm.rst, "What a
+// step costs": 2, 4, 8 and 16 were within the machine's scatter of each other)
+constexpr std::size_t PREFETCH_AHEAD = 4;
+// ask the caches for what the update of point c will read (core/prefetch.h)
+void prefetch_point(const SolverContact &c, const std::vector<SolverBody> &bodies, const BodyBlocks *blocks);
+
 // one sweep over contacts in `order`; returns the Quad sums of its updates, or zeros when not
 // `measured` (only the sweeps the convergence test reads need them). With `blocks`, the points
 // that touch a block move its cells together and its elastic points are solved with it
