@@ -5,7 +5,8 @@
 #     tiled 3 x 3 (11,250 cells) and 6 x 6 (45,000 cells), its first 20 loading steps at tol 1e-4
 #     (dense/in.load): how time and memory grow with the sample (the same steps at every size:
 #     the first step also builds every cell's shape and bond corners); only if that sample exists (run
-#     dense/bench.sh, or in.dense alone, first; BCM_DENSE_SAMPLE names another).
+#     dense/bench.sh, or in.dense alone, first; BCM_DENSE_SAMPLE names another); and the 3 x 3
+#     tiling swept point by point in random order, as the compaction's loading is (5 steps).
 # Prints per sample and per build: cells, contact points, sweeps per step, time per step, the
 # solver's set-up per step, ns of the sweeps per contact point per sweep (all points, bond points
 # included) and per swept point (not the bond points a grain's block solves), detection us per
@@ -14,6 +15,10 @@
 # swept in turn (ranks gauss-seidel, the default) and at once (ranks jacobi) side by side: time
 # per step, speed-up over 1 rank, sweeps per step, and where the lid and the mean cell height
 # end. BCM_BENCH_RANKS_ONLY=1 runs this part alone.
+# First, the core's sweep alone on synthetic grains (sweep/bench_sweep.cpp, target
+# bcm_bench_sweep of the first build's folder, built here): ns per swept point per sweep at
+# 1,250, 10,000 and 40,960 cells, in forward and random order, and with every point on the same
+# two grains (their K^-1 in the caches). BCM_BENCH_SWEEP_ONLY=1 runs this part alone.
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
 # sample by sample, so that old and new are measured side by side on a noisy machine:
 #   examples/bench/bench.sh [lmp ...]
@@ -42,11 +47,19 @@ row() {    # label cells log
     END {printf "%-10s %8d %10s %8s %10s %10s %12s %12s %14s %12s\n", label, cells, points, sweeps, tps, setup, ns, swept, det,
       mem}' "$3"
 }
-printf "%-10s %8s %10s %8s %10s %10s %12s %12s %14s %12s\n" build cells points sweeps "s/step" "setup s" "ns/pt/sweep" \
+first=${1##* }    # the first build's lmp (the last word of its command)
+if [ -f "$(dirname "$first")/CMakeCache.txt" ]; then
+  echo "the core's sweep alone, synthetic grains of 10 cells (examples/bench/sweep/bench_sweep.cpp)"
+  cmake --build "$(dirname "$first")" --target bcm_bench_sweep > /dev/null
+  "$(dirname "$first")/bcm_bench_sweep" 5 10 16
+  echo
+fi
+[ -z "${BCM_BENCH_SWEEP_ONLY:-}" ] || exit 0
+printf "%-10s %8s %10s %8s %10s %10s %12s %12s %14s %12s\n" build:case cells points sweeps "s/step" "setup s" "ns/pt/sweep" \
   "ns/swept pt" "us/cell detect" "bytes/cell"
 builds=("$@")
 cases=("125 10" "1000 3")
-[ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 20")
+[ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 20" "random3 5")
 [ -n "${BCM_BENCH_RANKS_ONLY:-}" ] && cases=()
 for case in "${cases[@]}"; do
   read -r name steps <<< "$case"
@@ -54,15 +67,16 @@ for case in "${cases[@]}"; do
   for lmp in "${builds[@]}"; do
     b=$((b + 1))
     log=log.bench.$name.$b
-    if [ "${name#dense}" != "$name" ]; then
-      tiles=${name#dense}
+    if [ "${name#dense}" != "$name" ] || [ "${name#random}" != "$name" ]; then
+      tiles=${name#dense} solver="order forward groups 20"
+      [ "${name#random}" = "$name" ] || tiles=${name#random} solver="order random sweeps 3000"
       rm -rf "out.$name.$b"
       $lmp -in dense/in.load -var sample "$sample" -var tiles "$tiles" -var tiler dense/tile.py -var steps "$steps" \
-        -var out "out.$name.$b" -log "$log" -screen none
-      row "$b" $((1250 * tiles * tiles)) "$log"
+        -var solver "$solver" -var out "out.$name.$b" -log "$log" -screen none
+      row "$b:$name" $((1250 * tiles * tiles)) "$log"
     else
       $lmp -in in.bench -var ngrains "$name" -var steps "$steps" -log "$log" -screen none
-      row "$b" $((name * 10)) "$log"
+      row "$b:$name" $((name * 10)) "$log"
     fi
   done
 done

@@ -95,8 +95,10 @@ void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vect
   for (int k = 0; k < int(points.size()); k++)
     if (points[k].law == SolverContact::ELASTIC && block[points[k].b] >= 0) blocks[block[points[k].b]].elastic.push_back(k);
 
+  kinv_bytes = 0.0;
   for (Block &bl : blocks) {
     const int n = 6 * int(bl.cells.size());
+    kinv_bytes += double(n) * double(n) * sizeof(double);
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
     for (int k = 0; k < int(bl.cells.size()); k++) {
       const SolverBody &b = bodies[bl.cells[k]];
@@ -159,12 +161,12 @@ void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vect
   }
 }
 
-void BodyBlocks::prefetch(const SolverContact &c, const std::vector<SolverBody> &bodies) const
+void BodyBlocks::prefetch(const SolverContact &c, const std::vector<SolverBody> &bodies, bool response) const
 {
   for (int body : {c.a, c.b}) {
     prefetch_bytes(&bodies[body], sizeof(SolverBody), true);
     const int bl = block_of(body);
-    if (bl < 0) continue;
+    if (bl < 0 || !response) continue;
     const Block &blk = blocks[bl];
     const std::size_t n = std::size_t(blk.Kinv.rows());
     prefetch_bytes(blk.Kinv.data() + 6 * std::size_t(slot[body]) * n, 6 * n * sizeof(double));

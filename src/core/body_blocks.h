@@ -40,9 +40,9 @@ class BodyBlocks {
   // impulse change dr (local) at point c: velocities of every cell of the blocks it touches,
   // the applied impulse of its two bodies (dp, dl)
   void apply_impulse(const SolverContact &c, const Vec3 &dr, std::vector<SolverBody> &bodies) const;
-  // ask the caches for what apply_impulse of point c will read and write: its bodies, the K^-1
-  // columns of the blocks it touches and their cells (core/prefetch.h)
-  void prefetch(const SolverContact &c, const std::vector<SolverBody> &bodies) const;
+  // ask the caches for what point c's update will read and write: its bodies and, with
+  // `response`, the K^-1 columns of the blocks it touches and their cells (core/prefetch.h)
+  void prefetch(const SolverContact &c, const std::vector<SolverBody> &bodies, bool response) const;
   // at the start of a step, before any contact impulse: the blocks' velocities that their
   // elastic points give
   void settle(const std::vector<SolverContact> &points, std::vector<SolverBody> &bodies) const;
@@ -54,6 +54,11 @@ class BodyBlocks {
 
   // bytes held (the K^-1 of every block, their index lists)
   double memory_bytes() const;
+  // the blocks' K^-1 are too many to stay in the caches from one sweep to the next, so that the
+  // sweeps gain by asking for them ahead (core/prefetch.h); below, the hints only cost
+  bool beyond_caches() const { return kinv_bytes > HINT_BYTES; }
+  // a quarter of a 32 MB last-level cache (doc/Howto_bcm.rst, "What a step costs")
+  static constexpr double HINT_BYTES = 8e6;
 
  private:
   struct Block {
@@ -63,6 +68,7 @@ class BodyBlocks {
   };
   std::vector<int> block, slot;    // per body: its block (-1: none) and its index in it
   std::vector<Block> blocks;
+  double kinv_bytes = 0.0;
 };
 
 // the Delassus blocks of all points and their inverses: through the blocks for points touching

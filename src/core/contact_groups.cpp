@@ -175,10 +175,10 @@ QuadSums ContactGroups::sweep(std::vector<SolverContact> &points, const std::vec
   QuadSums *qp = measured ? &q : nullptr;
   std::vector<Vec3> &u = scratch.u, &r0 = scratch.r0;
   // as bcm::sweep, two stages ahead: a group's first point, then what its update reads
-  const std::size_t ng = group_order.size(), ahead = PREFETCH_AHEAD;
+  const std::size_t ng = group_order.size(), ahead = blocks && blocks->beyond_caches() ? PREFETCH_AHEAD : 0;
   for (std::size_t k = 0; k < ng; k++) {
-    if (k + 2 * ahead < ng) prefetch_bytes(&points[groups[group_order[k + 2 * ahead]].points[0]], sizeof(SolverContact));
-    if (k + ahead < ng) prefetch_point(points[groups[group_order[k + ahead]].points[0]], bodies, blocks);
+    if (ahead && k + 2 * ahead < ng) prefetch_bytes(&points[groups[group_order[k + 2 * ahead]].points[0]], sizeof(SolverContact));
+    if (ahead && k + ahead < ng) prefetch_point(points[groups[group_order[k + ahead]].points[0]], bodies, blocks);
     const Group &g = groups[group_order[k]];
     const int m = int(g.points.size());
     if (m == 1) {

@@ -81,7 +81,8 @@ void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double rela
 void prefetch_point(const SolverContact &c, const std::vector<SolverBody> &bodies, const BodyBlocks *blocks)
 {
   if (blocks && blocks->touches(c)) {
-    blocks->prefetch(c, bodies);
+    // an open contact mostly stays open and moves nothing: its blocks' columns are not asked for
+    blocks->prefetch(c, bodies, c.law != SolverContact::COULOMB || c.r.squaredNorm() > 0.0);
     return;
   }
   prefetch_bytes(&bodies[c.a], sizeof(SolverBody), true);
@@ -94,10 +95,10 @@ QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &ord
   QuadSums q;
   QuadSums *qp = measured ? &q : nullptr;
   // two stages ahead: the point itself, then (once it is in the cache) what its update reads
-  const std::size_t n = order.size(), ahead = PREFETCH_AHEAD;
+  const std::size_t n = order.size(), ahead = blocks && blocks->beyond_caches() ? PREFETCH_AHEAD : 0;
   for (std::size_t i = 0; i < n; i++) {
-    if (i + 2 * ahead < n) prefetch_bytes(&contacts[order[i + 2 * ahead]], sizeof(SolverContact));
-    if (i + ahead < n) prefetch_point(contacts[order[i + ahead]], bodies, blocks);
+    if (ahead && i + 2 * ahead < n) prefetch_bytes(&contacts[order[i + 2 * ahead]], sizeof(SolverContact));
+    if (ahead && i + ahead < n) prefetch_point(contacts[order[i + ahead]], bodies, blocks);
     SolverContact &c = contacts[order[i]];
     if (!(blocks && blocks->solves(c))) update_point(c, bodies, relax, blocks, qp);
   }
