@@ -85,6 +85,6 @@ if(BCM_ENABLE_TESTS)
   add_subdirectory(unittest ${CMAKE_BINARY_DIR}/bcm-unittest)   # <build>/unittest belongs to LAMMPS
 endif()
 
-# --- benchmark of the core's sweep (examples/bench/bench.sh builds it: not part of `all`) ----
-add_executable(bcm_bench_sweep EXCLUDE_FROM_ALL examples/bench/sweep/bench_sweep.cpp)
+# --- benchmark of the core's sweep (examples/bench/bench.sh runs it) --------------------------
+add_executable(bcm_bench_sweep examples/bench/sweep/bench_sweep.cpp)
 target_link_libraries(bcm_bench_sweep PRIVATE bcm_core)

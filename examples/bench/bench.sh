@@ -15,8 +15,8 @@
 # swept in turn (ranks gauss-seidel, the default) and at once (ranks jacobi) side by side: time
 # per step, speed-up over 1 rank, sweeps per step, and where the lid and the mean cell height
 # end. BCM_BENCH_RANKS_ONLY=1 runs this part alone.
-# First, the core's sweep alone on synthetic grains (sweep/bench_sweep.cpp, target
-# bcm_bench_sweep of the first build's folder, built here): ns per swept point per sweep at
+# First, the core's sweep alone on synthetic grains (sweep/bench_sweep.cpp, the program
+# bcm_bench_sweep of the first build's folder): ns per swept point per sweep at
 # 1,250, 10,000 and 40,960 cells, in forward and random order, and with every point on the same
 # two grains (their K^-1 in the caches). BCM_BENCH_SWEEP_ONLY=1 runs this part alone.
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
