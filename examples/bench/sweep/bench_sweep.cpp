@@ -7,8 +7,9 @@
 // points on each face between two neighbouring grains, between cells drawn at random. Every
 // point is pushed closed (a negative shift), so that every update moves its grains. Prints,
 // for each L, per swept (Coulomb) point and sweep: the sweep in forward order (sorted by its
-// bodies), in one random order, and, as a reference that keeps every K^-1 in the caches, in
-// forward order with every grain's block the same (one K^-1 for all: the same arithmetic).
+// bodies), in one random order, and, as a reference that keeps the K^-1 it reads in the
+// caches, in forward order with every point moved onto the same two grains (the same
+// arithmetic on two K^-1).
 //   bcm_bench_sweep [L ...]     (default 5 10 16: 1,250, 10,000 and 40,960 cells)
 #include "core/body_blocks.h"
 #include "core/delassus.h"
