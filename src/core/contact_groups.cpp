@@ -2,7 +2,6 @@
 #include "core/contact_groups.h"
 
 #include "core/body_blocks.h"
-#include "core/prefetch.h"
 
 #include <algorithm>
 #include <cmath>
@@ -174,11 +173,11 @@ QuadSums ContactGroups::sweep(std::vector<SolverContact> &points, const std::vec
   QuadSums q;
   QuadSums *qp = measured ? &q : nullptr;
   std::vector<Vec3> &u = scratch.u, &r0 = scratch.r0;
-  // as bcm::sweep, two stages ahead: a group's first point, then what its update reads
-  const std::size_t ng = group_order.size(), ahead = blocks && blocks->beyond_caches() ? PREFETCH_AHEAD : 0;
+  // the hints of bcm::sweep, for each group's first point
+  const std::size_t ng = group_order.size(), ahead = prefetch_distance(blocks);
+  const auto first_point = [&](std::size_t j) -> const SolverContact & { return points[groups[group_order[j]].points[0]]; };
   for (std::size_t k = 0; k < ng; k++) {
-    if (ahead && k + 2 * ahead < ng) prefetch_bytes(&points[groups[group_order[k + 2 * ahead]].points[0]], sizeof(SolverContact));
-    if (ahead && k + ahead < ng) prefetch_point(points[groups[group_order[k + ahead]].points[0]], bodies, blocks);
+    prefetch_upcoming(k, ng, ahead, first_point, bodies, blocks);
     const Group &g = groups[group_order[k]];
     const int m = int(g.points.size());
     if (m == 1) {

@@ -2,7 +2,6 @@
 #include "core/nlgs.h"
 
 #include "core/body_blocks.h"
-#include "core/prefetch.h"
 
 #include <cmath>
 
@@ -78,6 +77,11 @@ void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double rela
   apply_point_impulse(c, r - r0, bodies, blocks);
 }
 
+std::size_t prefetch_distance(const BodyBlocks *blocks)
+{
+  return blocks && blocks->beyond_caches() ? PREFETCH_AHEAD : 0;
+}
+
 void prefetch_point(const SolverContact &c, const std::vector<SolverBody> &bodies, const BodyBlocks *blocks)
 {
   if (blocks && blocks->touches(c)) {
@@ -94,11 +98,10 @@ QuadSums sweep(std::vector<SolverContact> &contacts, const std::vector<int> &ord
 {
   QuadSums q;
   QuadSums *qp = measured ? &q : nullptr;
-  // two stages ahead: the point itself, then (once it is in the cache) what its update reads
-  const std::size_t n = order.size(), ahead = blocks && blocks->beyond_caches() ? PREFETCH_AHEAD : 0;
+  const std::size_t n = order.size(), ahead = prefetch_distance(blocks);
+  const auto point_at = [&](std::size_t j) -> const SolverContact & { return contacts[order[j]]; };
   for (std::size_t i = 0; i < n; i++) {
-    if (ahead && i + 2 * ahead < n) prefetch_bytes(&contacts[order[i + 2 * ahead]], sizeof(SolverContact));
-    if (ahead && i + ahead < n) prefetch_point(contacts[order[i + ahead]], bodies, blocks);
+    prefetch_upcoming(i, n, ahead, point_at, bodies, blocks);
     SolverContact &c = contacts[order[i]];
     if (!(blocks && blocks->solves(c))) update_point(c, bodies, relax, blocks, qp);
   }

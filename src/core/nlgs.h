@@ -7,6 +7,7 @@
 
 #include "core/cohesive_law.h"
 #include "core/local_solver.h"
+#include "core/prefetch.h"
 
 #include <vector>
 
@@ -93,8 +94,21 @@ void update_point(SolverContact &c, std::vector<SolverBody> &bodies, double rela
 // how many points ahead a sweep asks for what their updates read (doc/Howto_bcm.rst, "What a
 // step costs": 2, 4, 8 and 16 were within the machine's scatter of each other)
 constexpr std::size_t PREFETCH_AHEAD = 4;
+// PREFETCH_AHEAD where the blocks' K^-1 do not stay in the caches, else 0: no hints
+std::size_t prefetch_distance(const BodyBlocks *blocks);
 // ask the caches for what the update of point c will read (core/prefetch.h)
 void prefetch_point(const SolverContact &c, const std::vector<SolverBody> &bodies, const BodyBlocks *blocks);
+// at position i of a sweep over `count` updates, the hints in two stages: the data of the point
+// 2 `ahead` on, then, now that it is in the cache, what the update `ahead` on reads; point_at(j)
+// is the point of the j-th update
+template <class PointAt>
+void prefetch_upcoming(std::size_t i, std::size_t count, std::size_t ahead, PointAt point_at,
+                       const std::vector<SolverBody> &bodies, const BodyBlocks *blocks)
+{
+  if (ahead == 0) return;
+  if (i + 2 * ahead < count) prefetch_bytes(&point_at(i + 2 * ahead), sizeof(SolverContact));
+  if (i + ahead < count) prefetch_point(point_at(i + ahead), bodies, blocks);
+}
 
 // one sweep over contacts in `order`; returns the Quad sums of its updates, or zeros when not
 // `measured` (only the sweeps the convergence test reads need them). With `blocks`, the points
