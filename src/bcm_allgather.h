@@ -9,6 +9,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -29,13 +30,15 @@ inline std::vector<double> bcm_allgather(const std::vector<double> &mine, MPI_Co
 
 // the sum of every rank's values, the same bits whatever the atoms' order and their ranks: the
 // values gathered and added in increasing order (a sum that sets a model constant, such as
-// the default bond stiffness or a wall's mass, must not change when a restart reorders the atoms)
-inline double bcm_sum_all(const std::vector<double> &mine, MPI_Comm world)
+// the default bond stiffness or a wall's mass, must not change when a restart reorders the atoms);
+// `count`: how many values the ranks hold in all
+inline double bcm_sum_all(const std::vector<double> &mine, MPI_Comm world, std::size_t *count = nullptr)
 {
   std::vector<double> all = bcm_allgather(mine, world);
   std::sort(all.begin(), all.end());
   double sum = 0.0;
   for (double x : all) sum += x;
+  if (count) *count = all.size();
   return sum;
 }
 

@@ -157,9 +157,9 @@ void BondBCM::init_style()
   std::vector<double> diameters;
   for (int i = 0; i < atom->nlocal; i++)
     if (atom->body[i] >= 0) diameters.push_back(2.0 * atom->radius[i]);
-  bigint n = bigint(diameters.size()), n_all;
-  MPI_Allreduce(&n, &n_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  if (n_all > 0) length = bcm_sum_all(diameters, world) / double(n_all);
+  std::size_t n_all = 0;
+  const double sum = bcm_sum_all(diameters, world, &n_all);
+  if (n_all > 0) length = sum / double(n_all);
 }
 
 double BondBCM::normal_stiffness(int type) const
