@@ -122,8 +122,8 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
 }
 
-// a keyword of the NLGS (tol, sweeps, check, relax, stall, groups, order, ranks, seed), from the fix
-// command or from fix_modify; false if `key` is none of them
+// a keyword of the NLGS (tol, sweeps, check, relax, stall, groups, order, ranks, inverse, seed),
+// from the fix command or from fix_modify; false if `key` is none of them
 bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<const char *()> &value)
 {
   bcm::NlgsOptions &o = settings.nlgs;
@@ -159,6 +159,12 @@ bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<cons
     if (v == "gauss-seidel") settings.gauss_seidel = true;
     else if (v == "jacobi") settings.gauss_seidel = false;
     else error->all(FLERR, "Fix bcm/nscd ranks must be gauss-seidel or jacobi, got {}", v);
+  } else if (key == "inverse") {
+    const std::string v = value();
+    if (v == "auto") settings.inverse = bcm::BodyBlocks::Storage::by_size;
+    else if (v == "float") settings.inverse = bcm::BodyBlocks::Storage::in_float;
+    else if (v == "double") settings.inverse = bcm::BodyBlocks::Storage::exact;
+    else error->all(FLERR, "Fix bcm/nscd inverse must be auto, float or double, got {}", v);
   } else if (key == "seed") {
     settings.seed = utils::inumeric(FLERR, value(), false, lmp);
     if (settings.seed <= 0) error->all(FLERR, "Fix bcm/nscd seed must be positive, got {}", settings.seed);
@@ -388,7 +394,7 @@ bcm::NlgsResult FixBCMNSCD::solve()
     for (auto &c : contacts)
       if (c.law == bcm::SolverContact::ELASTIC) c.compliance *= exchange->multiplicity(c.b);
 
-  blocks.build(contacts, bodies);
+  blocks.build(contacts, bodies, settings.inverse);
   exchange->set_blocks(blocks);
   bcm::prepare_points(contacts, bodies, &blocks, settings.regularize);
 

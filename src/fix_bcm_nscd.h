@@ -74,6 +74,8 @@ class FixBCMNSCD : public Fix {
     double regularize = 0.05;     // proximal term of rigid bond points within the sweeps, relative to W
     int seed = 12345;
     bool gauss_seidel = true;     // between ranks (ranks gauss-seidel), else Jacobi
+    // how the sweeps read each block's K^-1 (inverse auto, float or double)
+    bcm::BodyBlocks::Storage inverse = bcm::BodyBlocks::Storage::by_size;
     bcm::NlgsOptions nlgs;
   } settings;
   std::vector<std::vector<double>> mu_type;    // per type pair, [1..ntypes]

@@ -18,7 +18,8 @@
 # First, the core's sweep alone on synthetic grains (sweep/bench_sweep.cpp, the program
 # bcm_bench_sweep of the first build's folder): ns per swept point per sweep at
 # 1,250, 10,000 and 40,960 cells, in forward and random order, and with every point on the same
-# two grains (their K^-1 in the caches). BCM_BENCH_SWEEP_ONLY=1 runs this part alone.
+# two grains (their K^-1 in the caches), each with K^-1 read in double and in float side by
+# side. BCM_BENCH_SWEEP_ONLY=1 runs this part alone.
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
 # sample by sample, so that old and new are measured side by side on a noisy machine:
 #   examples/bench/bench.sh [lmp ...]

@@ -6,6 +6,7 @@
 #include "core/spd_inverse.h"
 #include "core/union_find.h"
 
+#include <cmath>
 #include <numeric>
 
 namespace bcm {
@@ -48,22 +49,33 @@ void add_to_cells(const std::vector<int> &cells, const Eigen::Ref<const Eigen::V
   }
 }
 
-// dv = sum_j K_j g_j over the six contiguous columns K_j (length n) of a body's share of K^-1:
-// the inner loop of a sweep that touches a block. GCC also compiles it for AVX2 and picks that at
-// run time (glibc's ifunc); without contracted multiply-adds both give the same bits.
+// dv = sum_j K_j g_j over the six contiguous columns K_j (length n) of a body's share of K^-1 (or
+// of its float copy): the inner loop of a sweep that touches a block. GCC also compiles it for
+// AVX2 and picks that at run time (glibc's ifunc); without contracted multiply-adds both give the
+// same bits.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
-__attribute__((target_clones("arch=x86-64-v3", "default"), optimize("fp-contract=off")))
+#define BCM_BLOCK_RESPONSE_CLONES \
+  __attribute__((target_clones("arch=x86-64-v3", "default"), optimize("fp-contract=off")))
+#else
+#define BCM_BLOCK_RESPONSE_CLONES
 #endif
-void block_response(const double *K, int n, const double *g, double *dv)
+BCM_BLOCK_RESPONSE_CLONES void block_response(const double *K, int n, const double *g, double *dv)
 {
   for (int i = 0; i < n; i++)
     dv[i] = K[i] * g[0] + K[n + i] * g[1] + K[2 * n + i] * g[2] + K[3 * n + i] * g[3] + K[4 * n + i] * g[4] +
         K[5 * n + i] * g[5];
 }
 
+BCM_BLOCK_RESPONSE_CLONES void block_response(const float *K, int n, const double *g, double *dv)
+{
+  for (int i = 0; i < n; i++)
+    dv[i] = double(K[i]) * g[0] + double(K[n + i]) * g[1] + double(K[2 * n + i]) * g[2] +
+        double(K[3 * n + i]) * g[3] + double(K[4 * n + i]) * g[4] + double(K[5 * n + i]) * g[5];
+}
+
 }    // namespace
 
-void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies)
+void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vector<SolverBody> &bodies, Storage storage)
 {
   const int nb = int(bodies.size());
   std::vector<int> parent(nb), count(nb, 1);
@@ -95,12 +107,16 @@ void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vect
   for (int k = 0; k < int(points.size()); k++)
     if (points[k].law == SolverContact::ELASTIC && block[points[k].b] >= 0) blocks[block[points[k].b]].elastic.push_back(k);
 
+  if (storage == Storage::by_size) {
+    double bytes = 0.0;
+    for (const Block &bl : blocks) bytes += std::pow(6.0 * double(bl.cells.size()), 2) * sizeof(double);
+    storage = bytes > FLOAT_BYTES ? Storage::in_float : Storage::exact;
+  }
   kinv_bytes = 0.0;
   for (Block &bl : blocks) {
-    const int n = 6 * int(bl.cells.size());
-    kinv_bytes += double(n) * double(n) * sizeof(double);
+    const int ncells = int(bl.cells.size()), n = 6 * ncells;
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
-    for (int k = 0; k < int(bl.cells.size()); k++) {
+    for (int k = 0; k < ncells; k++) {
       const SolverBody &b = bodies[bl.cells[k]];
       K.block<3, 3>(6 * k, 6 * k) = b.inv_mass.inverse();
       K.block<3, 3>(6 * k + 3, 6 * k + 3) = b.inv_inertia.inverse();
@@ -113,9 +129,36 @@ void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vect
       for (int s = 0; s < 2; s++)
         for (int t = 0; t < 2; t++) K.block<6, 6>(row[s], row[t]) += h[s] * stiff * h[t].transpose();
     }
-    // K = M + a sum of positive semidefinite terms, M > 0: positive definite
-    if (!spd_inverse(K, bl.Kinv)) bl.Kinv = K.inverse();
+    // K = M + a sum of positive semidefinite terms, M > 0: positive definite, and a block whose
+    // rounding says otherwise is kept in double
+    const Eigen::LLT<Eigen::MatrixXd> llt(K);
+    bl.in_float = storage == Storage::in_float && llt.info() == Eigen::Success;
+    Eigen::MatrixXd kinv;
+    if (llt.info() == Eigen::Success) spd_inverse(llt, kinv);
+    else kinv = K.inverse();
+    if (!bl.in_float) {
+      bl.kinv = std::move(kinv);
+      kinv_bytes += double(n) * double(n) * sizeof(double);
+      continue;
+    }
+    bl.kinv_float = kinv.cast<float>();
+    bl.factor.assign(llt);
+    bl.applied = Eigen::VectorXd::Zero(n);
+    kinv_bytes += double(n) * double(n) * sizeof(float);
   }
+}
+
+BodyBlocks::Mat6 BodyBlocks::response_block(const Block &bl, int x, int y) const
+{
+  if (!bl.in_float) return bl.kinv.block<6, 6>(6 * x, 6 * y);
+  return bl.kinv_float.block<6, 6>(6 * x, 6 * y).cast<double>();
+}
+
+void BodyBlocks::response(const Block &bl, int k, const double *g, double *dv) const
+{
+  const int n = 6 * int(bl.cells.size());
+  if (bl.in_float) block_response(bl.kinv_float.data() + std::size_t(6 * k) * n, n, g, dv);
+  else block_response(bl.kinv.data() + std::size_t(6 * k) * n, n, g, dv);
 }
 
 Mat3 BodyBlocks::coupling(const SolverContact &ci, const SolverContact &cj, const std::vector<SolverBody> &bodies) const
@@ -126,7 +169,7 @@ Mat3 BodyBlocks::coupling(const SolverContact &ci, const SolverContact &cj, cons
       const int x = s ? ci.b : ci.a, y = t ? cj.b : cj.a;
       const int bx = block_of(x);
       Eigen::Matrix<double, 6, 6> response;
-      if (bx >= 0 && bx == block_of(y)) response = blocks[bx].Kinv.block<6, 6>(6 * slot[x], 6 * slot[y]);
+      if (bx >= 0 && bx == block_of(y)) response = response_block(blocks[bx], slot[x], slot[y]);
       else if (bx < 0 && x == y) response = inverse_mass(bodies[x]);
       else continue;
       W += side_map(ci, s == 1).transpose() * response * side_map(cj, t == 1);
@@ -154,10 +197,10 @@ void BodyBlocks::apply_impulse(const SolverContact &c, const Vec3 &dr, std::vect
     // the block's response K^-1 H dr: the six columns of the body are contiguous in K^-1, one
     // pass over them into a vector on the stack, then shared out to the cells
     const Block &blk = blocks[bl];
-    const int n = int(blk.Kinv.rows());
-    BlockVector dv(n);
-    block_response(blk.Kinv.data() + std::size_t(6 * slot[body]) * n, n, g.data(), dv.data());
+    BlockVector dv(6 * blk.cells.size());
+    response(blk, slot[body], g.data(), dv.data());
     add_to_cells(blk.cells, dv, bodies);
+    if (blk.in_float) blk.applied.segment<6>(6 * slot[body]) += g;
   }
 }
 
@@ -168,8 +211,12 @@ void BodyBlocks::prefetch(const SolverContact &c, const std::vector<SolverBody> 
     const int bl = block_of(body);
     if (bl < 0 || !response) continue;
     const Block &blk = blocks[bl];
-    const std::size_t n = std::size_t(blk.Kinv.rows());
-    prefetch_bytes(blk.Kinv.data() + 6 * std::size_t(slot[body]) * n, 6 * n * sizeof(double));
+    const std::size_t n = 6 * blk.cells.size(), first = 6 * std::size_t(slot[body]) * n;
+    if (!blk.in_float) prefetch_bytes(blk.kinv.data() + first, 6 * n * sizeof(double));
+    else {
+      prefetch_bytes(blk.kinv_float.data() + first, 6 * n * sizeof(float));
+      prefetch_bytes(blk.applied.data() + 6 * slot[body], 6 * sizeof(double), true);
+    }
     // add_to_cells writes v and w, the first members of each of the block's cells
     for (int cell : blk.cells) prefetch_bytes(&bodies[cell], 2 * sizeof(Vec3), true);
   }
@@ -186,7 +233,31 @@ void BodyBlocks::settle(const std::vector<SolverContact> &points, std::vector<So
       rhs.segment<6>(6 * slot[c.a]) += side_map(c, false) * f;
       rhs.segment<6>(6 * slot[c.b]) += side_map(c, true) * f;
     }
-    add_to_cells(blk.cells, blk.Kinv * rhs, bodies);
+    if (!blk.in_float) {
+      add_to_cells(blk.cells, blk.kinv * rhs, bodies);
+      continue;
+    }
+    // exactly, with K's factor: the bonds' impulses are read from these velocities
+    blk.factor.solve(rhs.data());
+    add_to_cells(blk.cells, rhs, bodies);
+    blk.applied.setZero();
+  }
+}
+
+void BodyBlocks::refine(std::vector<SolverBody> &bodies) const
+{
+  for (const Block &blk : blocks) {
+    if (!blk.in_float) continue;
+    // the exact K^-1 applied minus what the sweeps applied with its float copy
+    const int n = 6 * int(blk.cells.size());
+    BlockVector dv(n), part(n);
+    dv = blk.applied;
+    blk.factor.solve(dv.data());
+    for (int k = 0; k < int(blk.cells.size()); k++) {
+      response(blk, k, blk.applied.data() + 6 * k, part.data());
+      dv -= part;
+    }
+    add_to_cells(blk.cells, dv, bodies);
   }
 }
 
@@ -225,7 +296,9 @@ double BodyBlocks::memory_bytes() const
 {
   double bytes = double((block.capacity() + slot.capacity()) * sizeof(int) + blocks.capacity() * sizeof(Block));
   for (const Block &b : blocks)
-    bytes += double((b.cells.capacity() + b.elastic.capacity()) * sizeof(int) + b.Kinv.size() * sizeof(double));
+    bytes += double((b.cells.capacity() + b.elastic.capacity()) * sizeof(int) +
+                    (b.kinv.size() + b.applied.size()) * sizeof(double) + b.kinv_float.size() * sizeof(float)) +
+        b.factor.memory_bytes();
   return bytes;
 }
 

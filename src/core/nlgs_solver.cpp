@@ -171,7 +171,14 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
         relax = 0.5 * opt.relax, res.relaxed_at = res.sweeps;
     }
   }
-  if (blocks) blocks->update_elastic(contacts, bodies);
+  if (blocks) {
+    // the blocks' cells as the exact K^-1 moves them (core/body_blocks.h), made known between
+    // ranks like a sweep's changes, then the bonds' impulses from them
+    exchange.begin_sweep(bodies);
+    blocks->refine(bodies);
+    exchange.end_sweep(bodies);
+    blocks->update_elastic(contacts, bodies);
+  }
   return res;
 }
 

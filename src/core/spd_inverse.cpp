@@ -7,11 +7,17 @@ namespace bcm {
 
 bool spd_inverse(const Eigen::MatrixXd &K, Eigen::MatrixXd &inv)
 {
-  using Index = Eigen::Index;
-  const Index n = K.rows();
   Eigen::LLT<Eigen::MatrixXd> llt(K);
   if (llt.info() != Eigen::Success) return false;
+  spd_inverse(llt, inv);
+  return true;
+}
+
+void spd_inverse(const Eigen::LLT<Eigen::MatrixXd> &llt, Eigen::MatrixXd &inv)
+{
+  using Index = Eigen::Index;
   const Eigen::MatrixXd &L = llt.matrixLLT();    // its lower triangle is L
+  const Index n = L.rows();
   const Eigen::VectorXd d = L.diagonal().cwiseInverse();
   // X = L^-1, lower triangular: forward substitution of e_j from row j on, each step an update
   // of the rows below by a contiguous column of L. Four columns go together, so that four
@@ -30,7 +36,6 @@ bool spd_inverse(const Eigen::MatrixXd &K, Eigen::MatrixXd &inv)
   inv.resize(n, n);
   for (Index j = 0; j < n; j++)
     for (Index i = j; i < n; i++) inv(j, i) = inv(i, j) = X.col(i).tail(n - i).dot(X.col(j).tail(n - i));
-  return true;
 }
 
 }    // namespace bcm

@@ -11,6 +11,8 @@ namespace bcm {
 // K^-1 of a symmetric positive definite K (its lower triangle is read); false, and inv left
 // unspecified, if K is not positive definite
 bool spd_inverse(const Eigen::MatrixXd &K, Eigen::MatrixXd &inv);
+// the same from Eigen's (successful) Cholesky decomposition of K
+void spd_inverse(const Eigen::LLT<Eigen::MatrixXd> &llt, Eigen::MatrixXd &inv);
 
 }    // namespace bcm
 

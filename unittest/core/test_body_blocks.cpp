@@ -167,3 +167,98 @@ TEST(BodyBlocks, ElasticPointsSweptOneByOneReachTheSameSolution)
   EXPECT_LE(nb, 2);    // a block alone is solved exactly
   EXPECT_GT(np, nb);
 }
+
+namespace {
+
+// a column of three unit cubes of masses 1, 2 and 3 glued on their shared faces with bonds of
+// stiffness k, and a contact point at a corner of the top cube
+struct GluedColumn {
+  std::vector<SolverBody> bodies = {box(1, 1, 1, 1), box(2, 1, 1, 1), box(3, 1, 1, 1), SolverBody()};
+  std::vector<SolverContact> pts;
+  explicit GluedColumn(double k, double h)
+  {
+    const Vec3 c[3] = {Vec3(0, 0, 0.5), Vec3(0, 0, 1.5), Vec3(0, 0, 2.5)};
+    glue(pts, 0, 1, c[0], c[1], 1, 1, 1.0, k, h);
+    glue(pts, 1, 2, c[1], c[2], 1, 1, 2.0, k, h);
+    const Vec3 corner(0.5, -0.5, 3.0);
+    pts.push_back(point(3, 2, Vec3::Zero(), corner - c[2], Vec3(1, 2, 3).normalized()));
+  }
+};
+
+// the cells' velocities after impulse dr at the column's contact point, K^-1 stored as `how`,
+// before and after the refinement that ends a step's sweeps
+std::pair<std::vector<SolverBody>, std::vector<SolverBody>> kicked(GluedColumn col, BodyBlocks::Storage how,
+                                                                   const Vec3 &dr)
+{
+  BodyBlocks blocks;
+  blocks.build(col.pts, col.bodies, how);
+  blocks.settle(col.pts, col.bodies);    // at rest, nothing to settle: the step's start
+  blocks.apply_impulse(col.pts.back(), dr, col.bodies);
+  const std::vector<SolverBody> swept = col.bodies;
+  blocks.refine(col.bodies);
+  return {swept, col.bodies};
+}
+
+// the largest relative velocity at the column's bond points, and the largest difference
+// between the two sets of velocities there
+std::pair<double, double> bond_velocities(const GluedColumn &col, const std::vector<SolverBody> &ref,
+                                          const std::vector<SolverBody> &other)
+{
+  double largest = 0.0, diff = 0.0;
+  for (std::size_t p = 0; p + 1 < col.pts.size(); p++) {
+    const Vec3 u = relative_velocity(col.pts[p], ref);
+    largest = std::max(largest, u.norm());
+    diff = std::max(diff, (relative_velocity(col.pts[p], other) - u).norm());
+  }
+  return {largest, diff};
+}
+
+}    // namespace
+
+TEST(BodyBlocks, FloatInverseGivesTheBondsTheExactVelocitiesOnceRefined)
+{
+  // bonds ~2,500 times stiffer than the cells' masses over h^2: as the sweeps see K^-1 (in
+  // float) the bonds' opening velocities are off by 1e-7 of the cells' motion, i.e. by ~2,500
+  // times more of themselves; refined, they are the exact K^-1's to the rounding of double
+  const double k = 1e10, h = 1e-3;
+  GluedColumn col(k, h);
+  const Vec3 dr(0.3, -0.2, 1.0);
+  const auto exact = kicked(col, BodyBlocks::Storage::exact, dr).second;
+  const auto [swept, refined] = kicked(col, BodyBlocks::Storage::in_float, dr);
+  const auto [opening, before] = bond_velocities(col, exact, swept);
+  const double after = bond_velocities(col, exact, refined).second;
+  // the bonds do open a little: the test is not comparing zeros
+  EXPECT_GT(opening, 1e-6 * exact[2].v.norm());
+  EXPECT_LT(opening, 1e-2 * exact[2].v.norm());
+  EXPECT_GT(before, 1e-6 * opening) << before / opening;
+  EXPECT_LT(after, 1e-10 * opening) << after / opening;
+  // the sweeps see the contact point's Delassus block as the exact K^-1 gives it, to float's rounding
+  BodyBlocks be, bs;
+  be.build(col.pts, col.bodies, BodyBlocks::Storage::exact);
+  bs.build(col.pts, col.bodies, BodyBlocks::Storage::in_float);
+  const Mat3 We = be.delassus(col.pts.back(), col.bodies), Ws = bs.delassus(col.pts.back(), col.bodies);
+  EXPECT_LT((Ws - We).norm(), 1e-6 * We.norm());
+}
+
+TEST(BodyBlocks, FloatInverseConservesMomentumOnceRefined)
+{
+  // an impulse on a block changes its momentum by the impulse and its angular momentum about
+  // the contact point by nothing
+  for (double k : {1e6, 1e10}) {
+    GluedColumn col(k, 1e-3);
+    const Vec3 dr(0.3, -0.2, 1.0);
+    const auto after = kicked(col, BodyBlocks::Storage::in_float, dr).second;
+    const double mass[3] = {1, 2, 3};
+    const Vec3 centre[3] = {Vec3(0, 0, 0.5), Vec3(0, 0, 1.5), Vec3(0, 0, 2.5)};
+    const Vec3 corner(0.5, -0.5, 3.0);
+    Vec3 momentum = Vec3::Zero(), angular = Vec3::Zero();
+    for (int i = 0; i < 3; i++) {
+      momentum += mass[i] * after[i].v;
+      angular += (centre[i] - corner).cross(mass[i] * after[i].v) +
+          after[i].w.cwiseQuotient(after[i].inv_inertia.diagonal());
+    }
+    const Vec3 p = col.pts.back().frame.transpose() * dr;
+    EXPECT_LT((momentum - p).norm(), 1e-12 * p.norm()) << "k " << k;
+    EXPECT_LT(angular.norm(), 1e-12 * p.norm()) << "k " << k;
+  }
+}

@@ -259,6 +259,7 @@ TEST_F(BadInput, WallsAndTimeStep)
       {"groups", "fix nscd all bcm/nscd groups -1", "f f f", "", "groups must be 0 \\(off\\) or a number of iterations, got -1"},
       {"modorder", "fix nscd all bcm/nscd\nfix_modify nscd order sideways", "f f f", "",
        "order must be forward, alternate, random or random/cell, got sideways"},
+      {"inverse", "fix nscd all bcm/nscd inverse half", "f f f", "", "inverse must be auto, float or double, got half"},
   };
   for (const auto &c : cases)
     expect_error(c.name, run_data("walls.data", c.fix, c.boundary, c.before, c.dt), c.pattern);

@@ -455,6 +455,36 @@ TEST_F(FixNSCDTest, GluedGrainsMoveTheSameWhateverTheAtomOrder)
   EXPECT_EQ(max_dx(unsorted, sorted), 0.0);
 }
 
+// the sweeps may read each grain's K^-1 in float (inverse float, where a rank's K^-1 are large);
+// the step's ends are exact (core/body_blocks.h), so glued grains settling into a box move as
+// with K^-1 in double, to the solver's tolerance, on one rank and on several
+TEST_F(FixNSCDTest, GluedGrainsMoveAlikeWithTheirInverseInFloatOrInDouble)
+{
+  auto settle = [&](const std::string &inverse) {
+    run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
+        "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
+        "region box block 0 0.0025 0 0.0025 0 0.005\n"
+        "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
+        "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
+        "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
+        "spacing 0.00125\nbond_style bcm\nbond_coeff 1 1e6 1e6\n"
+        "neighbor 0.0001 bin\nneigh_modify every 1 delay 0 check no\n"
+        "fix g all gravity 9.81 vector 0 0 -1\n"
+        "fix nscd all bcm/nscd mu 0.4 tol 1e-6 order random inverse " + inverse +
+        " wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 wall ylo fixed 0 wall yhi fixed 0.0025\n"
+        "timestep 2e-5\nrun 1000 post no");
+    return state();
+  };
+  const auto in_double = settle("double"), in_float = settle("float");
+  ASSERT_EQ(in_double.size(), 80u);
+  const double dx = max_dx(in_double, in_float), grain = 0.001;
+  std::fprintf(stderr, "[ inverse ] float against double: %.3g m\n", dx);
+  // the grains have landed and pushed on each other through their blocks: the float copy was
+  // read, and the paths part by less than a millionth of a grain
+  EXPECT_GT(dx, 0.0);
+  EXPECT_LT(dx, 1e-6 * grain);
+}
+
 // fix balance moves the ranks' cuts during a run; a restart puts them back, or the ranks would
 // sweep other sets of points in their phases. The balance stops at step 150 (fix balance itself
 // rebalances at the start of every run, which rounds the positions: see the fix's doc page)
@@ -548,6 +578,7 @@ TEST_F(FixNSCDTest, Errors)
   TEST_FAILURE(".*tol must be positive.*", command("fix b all bcm/nscd tol 0"););
   TEST_FAILURE(".*stall must be 0 \\(off\\) or a number of sweeps, got -1.*", command("fix b all bcm/nscd stall -1"););
   TEST_FAILURE(".*order must be forward, alternate, random or random/cell, got sideways.*", command("fix_modify nscd order sideways"););
+  TEST_FAILURE(".*inverse must be auto, float or double, got half.*", command("fix_modify nscd inverse half"););
   TEST_FAILURE(".*ranks must be gauss-seidel or jacobi, got together.*", command("fix b all bcm/nscd ranks together"););
   TEST_FAILURE(".*Fix nscd bcm/nscd does not support fix_modify mu command.*", command("fix_modify nscd mu 0.1"););
   TEST_FAILURE(".*fix_modify nscd tol.*", command("fix_modify nscd tol"););

@@ -9,7 +9,7 @@
 // for each L, per swept (Coulomb) point and sweep: the sweep in forward order (sorted by its
 // bodies), in one random order, and, as a reference that keeps the K^-1 it reads in the
 // caches, in forward order with every point moved onto the same two grains (the same
-// arithmetic on two K^-1).
+// arithmetic on two K^-1); each with K^-1 read in double, then in float (core/body_blocks.h).
 //   bcm_bench_sweep [L ...]     (default 5 10 16: 1,250, 10,000 and 40,960 cells)
 #include "core/body_blocks.h"
 #include "core/delassus.h"
@@ -108,37 +108,42 @@ int main(int argc, char **argv)
   std::vector<int> sizes;
   for (int k = 1; k < argc; k++) sizes.push_back(std::atoi(argv[k]));
   if (sizes.empty()) sizes = {5, 10, 16};
-  std::printf("%8s %8s %12s %14s %12s %12s %12s\n", "grains", "cells", "swept pts", "K^-1 MB", "forward", "random",
-              "one K^-1");
+  std::printf("%8s %8s %10s %8s %10s %10s %10s\n", "grains", "cells", "swept pts", "K^-1", "MB", "forward", "random");
+  std::printf("%8s %8s %10s %8s %10s %10s %10s\n", "", "", "", "", "", "(one K^-1)", "");
   for (int L : sizes) {
     if (L < 1) {
       std::fprintf(stderr, "bcm_bench_sweep: L must be a positive integer, got %d\n", L);
       return 1;
     }
-    bcm::Rng rng = bcm::stream(2017, std::uint64_t(L));
-    Sample s = build(L, rng);
-    bcm::BodyBlocks blocks;
-    blocks.build(s.points, s.bodies);
-    bcm::prepare_points(s.points, s.bodies, &blocks);
-    std::vector<int> shuffled = s.swept;
-    for (int k = int(shuffled.size()) - 1; k > 0; k--)
-      std::swap(shuffled[k], shuffled[int(bcm::uniform01(rng) * (k + 1))]);
-    const double forward = time_sweeps(s, s.swept, blocks);
-    const double random = time_sweeps(s, shuffled, blocks);
-    // the reference: every point moved onto grain 0's and grain 1's cells (the same cells within
-    // the grain, the same lever arms), so that all the sweeps read two grains' K^-1
-    Sample one = s;
-    for (int k : one.swept) {
-      bcm::SolverContact &c = one.points[k];
-      c.a = c.a % CELLS, c.b = CELLS + c.b % CELLS;
+    // the two ways of keeping K^-1 in turn, on the same sample and the same orders
+    for (const auto storage : {bcm::BodyBlocks::Storage::exact, bcm::BodyBlocks::Storage::in_float}) {
+      bcm::Rng rng = bcm::stream(2017, std::uint64_t(L));
+      Sample s = build(L, rng);
+      bcm::BodyBlocks blocks;
+      blocks.build(s.points, s.bodies, storage);
+      bcm::prepare_points(s.points, s.bodies, &blocks);
+      std::vector<int> shuffled = s.swept;
+      for (int k = int(shuffled.size()) - 1; k > 0; k--)
+        std::swap(shuffled[k], shuffled[int(bcm::uniform01(rng) * (k + 1))]);
+      const double forward = time_sweeps(s, s.swept, blocks);
+      const double random = time_sweeps(s, shuffled, blocks);
+      // the reference: every point moved onto grain 0's and grain 1's cells (the same cells
+      // within the grain, the same lever arms), so that all the sweeps read two grains' K^-1
+      Sample one = s;
+      for (int k : one.swept) {
+        bcm::SolverContact &c = one.points[k];
+        c.a = c.a % CELLS, c.b = CELLS + c.b % CELLS;
+      }
+      bcm::prepare_points(one.points, one.bodies, &blocks);
+      const double cached = time_sweeps(one, one.swept, blocks);
+      const int ngrains = L * L * L;
+      std::printf("%8d %8d %10zu %8s %10.1f %10.1f %10.1f\n", ngrains, ngrains * CELLS, s.swept.size(),
+                  storage == bcm::BodyBlocks::Storage::exact ? "double" : "float", blocks.memory_bytes() / 1e6, forward,
+                  random);
+      std::printf("%8s %8s %10s %8s %10s %10.1f %10s\n", "", "", "", "", "", cached, "");
     }
-    bcm::prepare_points(one.points, one.bodies, &blocks);
-    const double cached = time_sweeps(one, one.swept, blocks);
-    const int ngrains = L * L * L;
-    std::printf("%8d %8d %12zu %14.1f %12.1f %12.1f %12.1f\n", ngrains, ngrains * CELLS, s.swept.size(),
-                blocks.memory_bytes() / 1e6, forward, random, cached);
   }
-  std::printf("ns per swept point per sweep; 'one K^-1': forward order with every point on the "
-              "same two grains\n");
+  std::printf("ns per swept point per sweep, K^-1 read in double or in float (core/body_blocks.h);\n"
+              "(one K^-1): forward order with every point on the same two grains\n");
   return 0;
 }
