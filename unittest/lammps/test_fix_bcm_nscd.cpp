@@ -139,6 +139,27 @@ std::string lid_pile_fixes(const std::string &keys = "")
       (keys.empty() ? "" : " " + keys) + "\ntimestep 0.005\n";
 }
 
+// 8 glued grains of 10 cells (the paper's parameters, breakable bonds) falling into a 2.5 mm box
+// for `steps`: `setup` after the atom style's settings, `keys` among fix bcm/nscd's keywords
+std::string glued_grains_input(const std::string &setup, const std::string &keys, int steps)
+{
+  return "clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
+         "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n" +
+      setup +
+      "\nregion box block 0 0.0025 0 0.0025 0 0.005\n"
+      "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
+      "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
+      "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
+      "spacing 0.00125\nbond_style bcm\nbond_coeff 1 1e6 1e6\n"
+      "neighbor 0.0001 bin\nneigh_modify every 1 delay 0 check no\n"
+      "fix g all gravity 9.81 vector 0 0 -1\n"
+      "fix nscd all bcm/nscd mu 0.4 " +
+      keys +
+      " wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 wall ylo fixed 0 wall yhi fixed 0.0025\n"
+      "timestep 2e-5\nrun " +
+      std::to_string(steps) + " post no";
+}
+
 // the largest difference of a cell's position between two states
 double max_dx(const std::map<tagint, CellState> &a, const std::map<tagint, CellState> &b)
 {
@@ -425,17 +446,7 @@ TEST_F(FixNSCDTest, RestartContinuesIdentically)
 TEST_F(FixNSCDTest, GluedGrainsMoveTheSameWhateverTheAtomOrder)
 {
   auto settle = [&](const std::string &sort) {
-    run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
-        "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n" + sort +
-        "\nregion box block 0 0.0025 0 0.0025 0 0.005\n"
-        "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
-        "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
-        "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
-        "spacing 0.00125\nbond_style bcm\nbond_coeff 1 1e6 1e6\n"
-        "neighbor 0.0001 bin\nneigh_modify every 1 delay 0 check no\n"
-        "fix g all gravity 9.81 vector 0 0 -1\n"
-        "fix nscd all bcm/nscd mu 0.4 tol 1e-4 order random wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 "
-        "wall ylo fixed 0 wall yhi fixed 0.0025\ntimestep 2e-5\nrun 300 post no");
+    run(glued_grains_input(sort, "tol 1e-4 order random", 300));
     return state();
   };
   // whether this rank's cells are stored in the order of their IDs
@@ -461,18 +472,7 @@ TEST_F(FixNSCDTest, GluedGrainsMoveTheSameWhateverTheAtomOrder)
 TEST_F(FixNSCDTest, GluedGrainsMoveAlikeWithTheirInverseInFloatOrInDouble)
 {
   auto settle = [&](const std::string &inverse) {
-    run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"
-        "comm_modify vel yes\nnewton on\nspecial_bonds lj 1 1 1 coul 1 1 1\n"
-        "region box block 0 0.0025 0 0.0025 0 0.005\n"
-        "create_box 1 box bond/types 1 extra/bond/per/atom 24 extra/special/per/atom 60\nmass 1 1.0\n"
-        "region top block 0 0.0025 0 0.0025 0.0008 0.005\n"
-        "create_grains 8 top 2017 cells 10 disorder 0.25 vertices 30 diameter 0.0008 0.0012 density 2650 "
-        "spacing 0.00125\nbond_style bcm\nbond_coeff 1 1e6 1e6\n"
-        "neighbor 0.0001 bin\nneigh_modify every 1 delay 0 check no\n"
-        "fix g all gravity 9.81 vector 0 0 -1\n"
-        "fix nscd all bcm/nscd mu 0.4 tol 1e-6 order random inverse " + inverse +
-        " wall zlo fixed 0 wall xlo fixed 0 wall xhi fixed 0.0025 wall ylo fixed 0 wall yhi fixed 0.0025\n"
-        "timestep 2e-5\nrun 1000 post no");
+    run(glued_grains_input("", "tol 1e-6 order random inverse " + inverse, 1000));
     return state();
   };
   const auto in_double = settle("double"), in_float = settle("float");
