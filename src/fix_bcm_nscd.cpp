@@ -163,7 +163,7 @@ bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<cons
     const std::string v = value();
     if (v == "auto") settings.inverse = bcm::BodyBlocks::Storage::by_size;
     else if (v == "float") settings.inverse = bcm::BodyBlocks::Storage::in_float;
-    else if (v == "double") settings.inverse = bcm::BodyBlocks::Storage::exact;
+    else if (v == "double") settings.inverse = bcm::BodyBlocks::Storage::in_double;
     else error->all(FLERR, "Fix bcm/nscd inverse must be auto, float or double, got {}", v);
   } else if (key == "seed") {
     settings.seed = utils::inumeric(FLERR, value(), false, lmp);

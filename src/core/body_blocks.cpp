@@ -110,7 +110,7 @@ void BodyBlocks::build(const std::vector<SolverContact> &points, const std::vect
   if (storage == Storage::by_size) {
     double bytes = 0.0;
     for (const Block &bl : blocks) bytes += std::pow(6.0 * double(bl.cells.size()), 2) * sizeof(double);
-    storage = bytes > FLOAT_BYTES ? Storage::in_float : Storage::exact;
+    storage = bytes > FLOAT_BYTES ? Storage::in_float : Storage::in_double;
   }
   kinv_bytes = 0.0;
   for (Block &bl : blocks) {

@@ -31,7 +31,7 @@ class BodyBlocks {
   // how the sweeps read K^-1: a float copy (with K's factor for the exact start and end of a
   // step), or K^-1 in double; by_size: in float where the rank's K^-1 in double would take more
   // than FLOAT_BYTES, in double below (doc/Howto_bcm.rst, "What a step costs")
-  enum class Storage { by_size, in_float, exact };
+  enum class Storage { by_size, in_float, in_double };
   // three quarters of a 32 MB last-level cache: float saved nothing at 17 MB a rank and 6 to 18%
   // from 30 MB on (doc/Howto_bcm.rst, "What a step costs")
   static constexpr double FLOAT_BYTES = 24e6;

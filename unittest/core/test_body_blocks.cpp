@@ -223,7 +223,7 @@ TEST(BodyBlocks, FloatInverseGivesTheBondsTheExactVelocitiesOnceRefined)
   const double k = 1e10, h = 1e-3;
   GluedColumn col(k, h);
   const Vec3 dr(0.3, -0.2, 1.0);
-  const auto exact = kicked(col, BodyBlocks::Storage::exact, dr).second;
+  const auto exact = kicked(col, BodyBlocks::Storage::in_double, dr).second;
   const auto [swept, refined] = kicked(col, BodyBlocks::Storage::in_float, dr);
   const auto [opening, before] = bond_velocities(col, exact, swept);
   const double after = bond_velocities(col, exact, refined).second;
@@ -234,7 +234,7 @@ TEST(BodyBlocks, FloatInverseGivesTheBondsTheExactVelocitiesOnceRefined)
   EXPECT_LT(after, 1e-10 * opening) << after / opening;
   // the sweeps see the contact point's Delassus block as the exact K^-1 gives it, to float's rounding
   BodyBlocks be, bs;
-  be.build(col.pts, col.bodies, BodyBlocks::Storage::exact);
+  be.build(col.pts, col.bodies, BodyBlocks::Storage::in_double);
   bs.build(col.pts, col.bodies, BodyBlocks::Storage::in_float);
   const Mat3 We = be.delassus(col.pts.back(), col.bodies), Ws = bs.delassus(col.pts.back(), col.bodies);
   EXPECT_LT((Ws - We).norm(), 1e-6 * We.norm());

@@ -116,7 +116,7 @@ int main(int argc, char **argv)
       return 1;
     }
     // the two ways of keeping K^-1 in turn, on the same sample and the same orders
-    for (const auto storage : {bcm::BodyBlocks::Storage::exact, bcm::BodyBlocks::Storage::in_float}) {
+    for (const auto storage : {bcm::BodyBlocks::Storage::in_double, bcm::BodyBlocks::Storage::in_float}) {
       bcm::Rng rng = bcm::stream(2017, std::uint64_t(L));
       Sample s = build(L, rng);
       bcm::BodyBlocks blocks;
@@ -138,7 +138,7 @@ int main(int argc, char **argv)
       const double cached = time_sweeps(one, one.swept, blocks);
       const int ngrains = L * L * L;
       std::printf("%8d %8d %10zu %8s %10.1f %10.1f %10.1f\n", ngrains, ngrains * CELLS, s.swept.size(),
-                  storage == bcm::BodyBlocks::Storage::exact ? "double" : "float", blocks.memory_bytes() / 1e6, forward,
+                  storage == bcm::BodyBlocks::Storage::in_double ? "double" : "float", blocks.memory_bytes() / 1e6, forward,
                   random);
       std::printf("%8s %8s %10s %8s %10s %10.1f %10s\n", "", "", "", "", "", cached, "");
     }
