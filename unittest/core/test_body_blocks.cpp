@@ -1,6 +1,7 @@
 // Cells joined by elastic bond points, solved as blocks: a glued pair under a stiff bond
 // responds as one rigid body, faces share a load in proportion to their areas, a glued stack
-// settles to its static bond force, and the impulses balance the momentum.
+// settles to its static bond force, and the impulses balance the momentum; K^-1 read in float
+// gives the bonds the velocities of the exact one once a step is refined, above a size only.
 #include "core/body_blocks.h"
 #include "core/delassus.h"
 #include "core/nlgs_solver.h"
@@ -260,5 +261,38 @@ TEST(BodyBlocks, FloatInverseConservesMomentumOnceRefined)
     const Vec3 p = col.pts.back().frame.transpose() * dr;
     EXPECT_LT((momentum - p).norm(), 1e-12 * p.norm()) << "k " << k;
     EXPECT_LT(angular.norm(), 1e-12 * p.norm()) << "k " << k;
+  }
+}
+
+TEST(BodyBlocks, InverseReadInFloatOnlyWhereItWouldNotFitTheCaches)
+{
+  // grains of 10 cells glued in a chain: 60 x 60 doubles (28.8 kB) of K^-1 each; by_size reads
+  // them as in_float beyond FLOAT_BYTES of them, as in_double below
+  auto sample = [](int ngrains) {
+    std::vector<SolverBody> bodies(std::size_t(ngrains) * 10, box(1, 1, 1, 1));
+    std::vector<SolverContact> pts;
+    for (int g = 0; g < ngrains; g++)
+      for (int i = 0; i + 1 < 10; i++) {
+        SolverContact c = point(10 * g + i, 10 * g + i + 1, Vec3(0, 0, 0.5), Vec3(0, 0, -0.5), Vec3::UnitZ());
+        c.law = SolverContact::ELASTIC;
+        c.compliance = Vec3::Constant(1e-3);
+        pts.push_back(c);
+      }
+    return std::make_pair(bodies, pts);
+  };
+  const int beyond = int(BodyBlocks::FLOAT_BYTES / (60.0 * 60.0 * sizeof(double))) + 1;
+  for (int ngrains : {beyond - 2, beyond}) {
+    const auto [bodies, pts] = sample(ngrains);
+    double bytes[3];
+    const BodyBlocks::Storage kinds[3] = {BodyBlocks::Storage::by_size, BodyBlocks::Storage::in_float,
+                                          BodyBlocks::Storage::in_double};
+    for (int k = 0; k < 3; k++) {
+      BodyBlocks blocks;
+      blocks.build(pts, bodies, kinds[k]);
+      ASSERT_EQ(blocks.nblocks(), ngrains);
+      bytes[k] = blocks.memory_bytes();
+    }
+    EXPECT_NE(bytes[1], bytes[2]);
+    EXPECT_EQ(bytes[0], ngrains == beyond ? bytes[1] : bytes[2]) << ngrains << " grains";
   }
 }
