@@ -20,6 +20,9 @@
 # 1,250, 10,000 and 40,960 cells, in forward and random order, and with every point on the same
 # two grains (their K^-1 in the caches), each with K^-1 read in double and in float side by
 # side. BCM_BENCH_SWEEP_ONLY=1 runs this part alone.
+# With BCM_PAPER="file upto", also the paper's sample (compaction example, 1000 grains) from that
+# restart file of its loading up to step upto, on 1 and 2 ranks (the row's points are its last
+# step's).
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
 # sample by sample, so that old and new are measured side by side on a noisy machine:
 #   examples/bench/bench.sh [lmp ...]
@@ -81,6 +84,23 @@ for case in "${cases[@]}"; do
     fi
   done
 done
+# the paper's sample from a restart file of the compaction's loading, each build in turn on 1
+# and 2 ranks (BCM_PAPER="file upto": the file, written with -var restart, and the step to run to)
+if [ -n "${BCM_PAPER:-}" ]; then
+  read -r paper upto <<< "$BCM_PAPER"
+  for np in 1 2; do
+    b=0
+    for lmp in "${builds[@]}"; do
+      b=$((b + 1))
+      out=out.paper.np$np.$b log=log.bench.paper.np$np.$b
+      rm -rf "$out" && mkdir -p "$out"
+      cp "$(dirname "$paper")/stage3.walls" "$(dirname "$paper")/stages.txt" "$out/"
+      mpirun -np "$np" $lmp -in ../compaction/in.compaction -var N 1000 -var out "$out" -var resume "$paper" \
+        -var slice "$upto" -log "$log" -screen none
+      row "$b:paper$np" 10000 "$log"
+    done
+  done
+fi
 [ -f "$sample" ] || exit 0
 echo
 echo "dense, 11,250 cells, 20 loading steps, build 1 on N ranks, swept in turn (gauss-seidel) or at once (jacobi)"
