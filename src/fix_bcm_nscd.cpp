@@ -427,6 +427,7 @@ bcm::NlgsResult FixBCMNSCD::solve()
 
   bcm::NlgsOptions opt = settings.nlgs;
   opt.seed = std::uint64_t(settings.seed) * 1000003ULL + std::uint64_t(comm->me);
+  opt.phase_seed = std::uint64_t(settings.seed);
   opt.stream_index = update->ntimestep;
   const double t0 = platform::walltime();
   const bcm::NlgsResult res = bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all[0], &blocks);

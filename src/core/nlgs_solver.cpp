@@ -109,6 +109,13 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     for (int g = 0; g < groups.ngroups(); g++) group_shared[g] = is_shared[groups.points_of(g).front()];
   }
 
+  // in random order the phases come in a random order too, the same on every rank, so that no
+  // rank's shared points always come first (doc/Howto_bcm.rst, "Parallel scheme")
+  const bool random_phases = opt.order == SweepOrder::random || opt.order == SweepOrder::random_cells;
+  Rng phase_rng = stream(opt.phase_seed, opt.stream_index);
+  std::vector<int> phase_order(nphases);
+  std::iota(phase_order.begin(), phase_order.end(), 0);
+
   // the relaxation in use: halved for the rest of the step once the residual has stalled
   double relax = opt.relax, best = std::numeric_limits<double>::infinity();
   int best_at = 0;
@@ -148,8 +155,9 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       if (fixed) parts = &fixed_parts[which];
       if (!fixed || parts->empty())
         split_phases(visit, grouped ? group_shared : is_shared, nphases, exchange.own_phase(), *parts);
+      if (random_phases) shuffle(phase_order, phase_rng);
       for (int p = 0; p < nphases; p++) {
-        q.add(sweep_part((*parts)[p]));
+        q.add(sweep_part((*parts)[phase_order[p]]));
         if (p + 1 < nphases) exchange.end_phase(bodies);
       }
     }

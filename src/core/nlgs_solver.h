@@ -28,6 +28,9 @@ struct NlgsOptions {
   SweepOrder order = SweepOrder::alternate;
   std::uint64_t seed = 12345;        // random order: the stream (seed, stream_index)
   std::uint64_t stream_index = 0;    // e.g. the time step
+  // random order between ranks in turn: the phases' order of each sweep, drawn from the stream
+  // (phase_seed, stream_index), which must be the same on every rank
+  std::uint64_t phase_seed = 12345;
   // points between the same two bodies or blocks solved together (core/contact_groups.h), at
   // most group_inner iterations each per sweep (0: point by point), to group_tol of their impulses
   int group_inner = 0;

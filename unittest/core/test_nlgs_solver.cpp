@@ -367,3 +367,53 @@ TEST(NlgsSolver, PhasedSweepsCarryAStackAsWholeSweepsDo)
   }
   for (int k = 1; k < 4; k++) EXPECT_LT(bodies[k].v.norm(), 1e-7 * g * h);
 }
+
+namespace {
+// records in which of the three phases of each sweep the shared body moved: only the shared
+// points, swept in this rank's own phase, move it
+struct RecordingPhases : PhasedExchange {
+  std::vector<int> moved_in;    // per sweep: the phase's place in the sweep, -1 if none
+  Vec3 last = Vec3::Zero();
+  int place = 0;
+  void note(const std::vector<SolverBody> &bodies)
+  {
+    if (bodies[shared_body].v != last && moved_in.back() < 0) moved_in.back() = place;
+    last = bodies[shared_body].v, place++;
+  }
+  void begin_sweep(std::vector<SolverBody> &bodies) override
+  {
+    moved_in.push_back(-1), last = bodies[shared_body].v, place = 0;
+  }
+  void end_phase(std::vector<SolverBody> &bodies) override { note(bodies), end_phases++; }
+  void end_sweep(std::vector<SolverBody> &bodies) override { note(bodies), sweeps++; }
+};
+
+std::vector<int> shared_phase_places(SweepOrder order, std::uint64_t seed, std::uint64_t phase_seed)
+{
+  std::vector<SolverBody> bodies;
+  std::vector<SolverContact> contacts;
+  stack_of_three(9.81e-3, bodies, contacts);
+  NlgsOptions opt = tight_options();
+  opt.order = order, opt.seed = seed, opt.phase_seed = phase_seed, opt.max_sweeps = 24, opt.tol = 1e-30;
+  RecordingPhases rec;
+  nlgs_solve(contacts, identity_order(contacts.size()), bodies, opt, rec, 12);
+  return rec.moved_in;
+}
+}    // namespace
+
+// in a fixed order the phases come in their order, so the own phase is always second; in random
+// order they come in an order drawn per sweep from phase_seed alone, so that ranks with their own
+// seeds still sweep the same phase at the same time (one copy of a shared cell changes at once)
+TEST(NlgsSolver, RandomOrderSweepsThePhasesInAnOrderEveryRankShares)
+{
+  const std::vector<int> fixed = shared_phase_places(SweepOrder::forward, 1, 7);
+  ASSERT_EQ(fixed.size(), 24u);
+  for (int p : fixed) EXPECT_EQ(p, 1);
+  for (SweepOrder order : {SweepOrder::random, SweepOrder::random_cells}) {
+    const std::vector<int> one = shared_phase_places(order, 1, 7), other = shared_phase_places(order, 2, 7);
+    EXPECT_EQ(one, other) << "the ranks' own seeds must not change the phases' order";
+    ASSERT_EQ(one.size(), 24u);
+    for (int place = 0; place < 3; place++) EXPECT_GT(std::count(one.begin(), one.end(), place), 2) << place;
+    EXPECT_NE(one, shared_phase_places(order, 1, 8)) << "another phase seed, another order";
+  }
+}
