@@ -23,6 +23,7 @@
 # With BCM_PAPER="file upto", also the paper's sample (compaction example, 1000 grains) from that
 # restart file of its loading up to step upto, on 1 and 2 ranks (the row's points are its last
 # step's).
+# BCM_PAPER_ONLY=1 runs this part alone.
 # With several builds (each an lmp command, quoted if it has words), their runs alternate
 # sample by sample, so that old and new are measured side by side on a noisy machine:
 #   examples/bench/bench.sh [lmp ...]
@@ -52,7 +53,7 @@ row() {    # label cells log
       mem}' "$3"
 }
 first=${1##* }    # the first build's lmp (the last word of its command)
-if [ -f "$(dirname "$first")/CMakeCache.txt" ]; then
+if [ -f "$(dirname "$first")/CMakeCache.txt" ] && [ -z "${BCM_PAPER_ONLY:-}" ]; then
   echo "the core's sweep alone, synthetic grains of 10 cells (examples/bench/sweep/bench_sweep.cpp)"
   cmake --build "$(dirname "$first")" --target bcm_bench_sweep > /dev/null
   "$(dirname "$first")/bcm_bench_sweep" 5 10 16
@@ -65,6 +66,7 @@ builds=("$@")
 cases=("125 10" "1000 3")
 [ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 20" "random3 5")
 [ -n "${BCM_BENCH_RANKS_ONLY:-}" ] && cases=()
+[ -n "${BCM_PAPER_ONLY:-}" ] && cases=()
 for case in "${cases[@]}"; do
   read -r name steps <<< "$case"
   b=0
@@ -101,6 +103,7 @@ if [ -n "${BCM_PAPER:-}" ]; then
     done
   done
 fi
+[ -z "${BCM_PAPER_ONLY:-}" ] || exit 0
 [ -f "$sample" ] || exit 0
 echo
 echo "dense, 11,250 cells, 20 loading steps, build 1 on N ranks, swept in turn (gauss-seidel) or at once (jacobi)"
