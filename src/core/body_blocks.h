@@ -5,12 +5,12 @@
    contact point on a cell of the block moves all its cells at once, dv = K^-1 H dr, and the
    elastic points' impulses follow the velocities, r_b = -C_b^-1 (U_b + bias_b): the bonds of a
    block are solved exactly, whatever the indeterminacy of a hyperstatic grain.
-   The sweeps read K^-1 in float, half the bytes (doc/Howto_bcm.rst, "What a step costs"). A bond's
-   impulse is its opening velocity over a compliance some h^2 k S / m times smaller than the
-   cells' response, so that a rounding of 1e-7 in the velocities would move it by that much more:
-   the step's start (settle) and end (refine, from the impulses each block has taken) are made
-   with K's Cholesky factor in double, and the velocities the bonds' impulses are read from are
-   those of the exact K^-1. */
+   The sweeps may read K^-1 in float, half the bytes (Storage; doc/Howto_bcm.rst, "What a step
+   costs"). A bond's impulse is its opening velocity over a compliance some h^2 k S / m times
+   smaller than the cells' response, so that a rounding of 1e-7 in the velocities would move it
+   by that much more: the step's start (settle) and end (refine, from the impulses each block
+   has taken) are then made with K's Cholesky factor in double, and the velocities the bonds'
+   impulses are read from are those of the exact K^-1. */
 #ifndef BCM_CORE_BODY_BLOCKS_H
 #define BCM_CORE_BODY_BLOCKS_H
 

@@ -1,7 +1,7 @@
 /* BCM core: the Cholesky factor K = L L^T of a symmetric positive definite matrix, its lower
    triangle packed row by row (n (n + 1) / 2 numbers), to solve K x = b exactly in double where
-   a block keeps K^-1 split (core/body_blocks.h): two triangular substitutions, n^2 multiply-adds,
-   each reading rows of L in order. */
+   a block's sweeps read a float copy of K^-1 (core/body_blocks.h): two triangular substitutions,
+   n^2 multiply-adds, each reading rows of L in order. */
 #ifndef BCM_CORE_CHOLESKY_FACTOR_H
 #define BCM_CORE_CHOLESKY_FACTOR_H
 
