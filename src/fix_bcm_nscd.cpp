@@ -153,7 +153,12 @@ bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<cons
     else if (v == "alternate") o.order = bcm::SweepOrder::alternate;
     else if (v == "random") o.order = bcm::SweepOrder::random;
     else if (v == "random/cell") o.order = bcm::SweepOrder::random_cells;
-    else error->all(FLERR, "Fix bcm/nscd order must be forward, alternate, random or random/cell, got {}", v);
+    else if (v == "random/tile") o.order = bcm::SweepOrder::random_tiles;
+    else
+      error->all(FLERR, "Fix bcm/nscd order must be forward, alternate, random, random/cell or random/tile, got {}", v);
+  } else if (key == "tile") {
+    settings.tile = utils::numeric(FLERR, value(), false, lmp);
+    if (!(settings.tile > 0.0)) error->all(FLERR, "Fix bcm/nscd tile must be a positive distance, got {}", settings.tile);
   } else if (key == "ranks") {
     const std::string v = value();
     if (v == "gauss-seidel") settings.gauss_seidel = true;
@@ -429,10 +434,33 @@ bcm::NlgsResult FixBCMNSCD::solve()
   opt.seed = std::uint64_t(settings.seed) * 1000003ULL + std::uint64_t(comm->me);
   opt.phase_seed = std::uint64_t(settings.seed);
   opt.stream_index = update->ntimestep;
+  std::vector<int> tiles;
+  if (opt.order == bcm::SweepOrder::random_tiles) tiles = point_tiles();
   const double t0 = platform::walltime();
-  const bcm::NlgsResult res = bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all[0], &blocks);
+  const bcm::NlgsResult res =
+      bcm::nlgs_solve(contacts, order, bodies, opt, *exchange, npoints_all[0], &blocks, &tiles);
   time_sweeps += platform::walltime() - t0;
   return res;
+}
+
+// order random/tile: each point's tile, a cube of the box's grid of edge settings.tile; a point
+// lies at its cell b's predicted centre plus its lever arm (b is never a wall)
+std::vector<int> FixBCMNSCD::point_tiles() const
+{
+  const double edge = settings.tile > 0.0 ? settings.tile : 4.0 * cutoff;
+  int n[3];
+  for (int d = 0; d < 3; d++) n[d] = std::max(1, std::min(1000, int(std::ceil(domain->prd[d] / edge))));
+  std::vector<int> tile(contacts.size());
+  for (std::size_t k = 0; k < contacts.size(); k++) {
+    const auto &c = contacts[k];
+    int t = 0;
+    for (int d = 0; d < 3; d++) {
+      const double p = xm[c.b][d] + c.rb[d] - domain->boxlo[d];
+      t = t * n[d] + std::max(0, std::min(n[d] - 1, int(std::floor(p / edge))));
+    }
+    tile[k] = t;
+  }
+  return tile;
 }
 
 // the new velocities; L = I_m w

@@ -67,12 +67,14 @@ class FixBCMNSCD : public Fix {
 
  private:
   bool solver_keyword(const std::string &key, const std::function<const char *()> &value);
+  std::vector<int> point_tiles() const;
   struct Settings {
     double theta = 0.5;
     double alert = -1.0;          // < 0: 2% of the largest cell radius
     double mu = 0.4;              // cell-cell friction unless mu/pair says otherwise
     double regularize = 0.05;     // proximal term of rigid bond points within the sweeps, relative to W
     int seed = 12345;
+    double tile = 0.0;            // order random/tile: the tiles' edge (0: 4 largest cell diameters)
     bool gauss_seidel = true;     // between ranks (ranks gauss-seidel), else Jacobi
     // how the sweeps read each block's K^-1 (inverse auto, float or double)
     bcm::BodyBlocks::Storage inverse = bcm::BodyBlocks::Storage::by_size;

@@ -55,28 +55,10 @@ void split_phases(const std::vector<int> &order, const std::vector<char> &is_sha
   }
 }
 
-namespace {
-
-// where the runs of points with the same first body start in `swept`, and its size at the end
-std::vector<int> runs_by_first_body(const std::vector<SolverContact> &contacts, const std::vector<int> &swept)
-{
-  std::vector<int> start;
-  for (std::size_t k = 0; k < swept.size(); k++)
-    if (k == 0 || contacts[swept[k]].a != contacts[swept[k - 1]].a) start.push_back(int(k));
-  start.push_back(int(swept.size()));
-  return start;
-}
-
-template <class T> void shuffle(std::vector<T> &v, Rng &rng)
-{
-  for (int k = int(v.size()) - 1; k > 0; k--) std::swap(v[k], v[int(uniform01(rng) * (k + 1))]);
-}
-
-}    // namespace
 
 NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<int> &order,
                       std::vector<SolverBody> &bodies, const NlgsOptions &opt, RankExchange &exchange,
-                      long long npoints_global, const BodyBlocks *blocks)
+                      long long npoints_global, const BodyBlocks *blocks, const std::vector<int> *tile_of)
 {
   NlgsResult res;
   res.converged = npoints_global == 0;
@@ -86,14 +68,7 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
   swept.reserve(order.size());
   for (int k : order)
     if (!(blocks && blocks->solves(contacts[k]))) swept.push_back(k);
-  const std::vector<int> backward(swept.rbegin(), swept.rend());
-  std::vector<int> shuffled = swept;
-  std::vector<int> run_start, runs;
-  if (opt.order == SweepOrder::random_cells) {
-    run_start = runs_by_first_body(contacts, swept);
-    runs.resize(run_start.size() - 1);
-    std::iota(runs.begin(), runs.end(), 0);
-  }
+  SweepSequence sequence(opt.order, swept, contacts, tile_of);
   ContactGroups groups;
   std::vector<int> group_order;
   if (opt.group_inner > 0) groups.build(contacts, swept, bodies, blocks);
@@ -111,7 +86,7 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
 
   // in random order the phases come in a random order too, the same on every rank, so that no
   // rank's shared points always come first (doc/Howto_bcm.rst, "Parallel scheme")
-  const bool random_phases = opt.order == SweepOrder::random || opt.order == SweepOrder::random_cells;
+  const bool random_phases = !sequence.fixed();
   Rng phase_rng = stream(opt.phase_seed, opt.stream_index);
   std::vector<int> phase_order(nphases);
   std::iota(phase_order.begin(), phase_order.end(), 0);
@@ -120,17 +95,7 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
   double relax = opt.relax, best = std::numeric_limits<double>::infinity();
   int best_at = 0;
   while (!res.converged && res.sweeps < opt.max_sweeps) {
-    const std::vector<int> *ord = &swept;
-    if (opt.order == SweepOrder::alternate && (res.sweeps % 2)) ord = &backward;
-    if (opt.order == SweepOrder::random) {
-      shuffle(shuffled, rng);
-      ord = &shuffled;
-    } else if (opt.order == SweepOrder::random_cells) {
-      shuffle(runs, rng);
-      shuffled.clear();
-      for (int r : runs) shuffled.insert(shuffled.end(), swept.begin() + run_start[r], swept.begin() + run_start[r + 1]);
-      ord = &shuffled;
-    }
+    const std::vector<int> *ord = &sequence.next(res.sweeps, rng);
     // the Quad sums of the sweeps the test does not read are not summed
     const bool checked = (res.sweeps + 1) % opt.check_every == 0 || res.sweeps + 1 == opt.max_sweeps;
     // what a sweep visits: the points, or their groups (a group's points share their bodies, so
@@ -150,12 +115,11 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
       // the ranks sweep their shared points in turn, a phase each; a fixed order (forward, or
       // its reverse) is split once per step
       std::vector<std::vector<int>> *parts = &phase_parts;
-      const bool fixed = opt.order == SweepOrder::forward || opt.order == SweepOrder::alternate;
-      const int which = ord == &backward;
-      if (fixed) parts = &fixed_parts[which];
+      const bool fixed = sequence.fixed();
+      if (fixed) parts = &fixed_parts[sequence.backward(res.sweeps)];
       if (!fixed || parts->empty())
         split_phases(visit, grouped ? group_shared : is_shared, nphases, exchange.own_phase(), *parts);
-      if (random_phases) shuffle(phase_order, phase_rng);
+      if (random_phases) shuffle(phase_order.data(), nphases, phase_rng);
       for (int p = 0; p < nphases; p++) {
         q.add(sweep_part((*parts)[phase_order[p]]));
         if (p + 1 < nphases) exchange.end_phase(bodies);

@@ -6,16 +6,12 @@
 #define BCM_CORE_NLGS_SOLVER_H
 
 #include "core/nlgs.h"
+#include "core/sweep_sequence.h"
 
 #include <cstdint>
 #include <vector>
 
 namespace bcm {
-
-// random: a permutation of the points per sweep; random_cells: of the points' first bodies, each
-// body's points swept together in their order, which reads a cell's and its grain's data once
-// for all its points instead of once per point
-enum class SweepOrder { forward, alternate, random, random_cells };
 
 struct NlgsOptions {
   double tol = 1.0e-4;        // Quad norm tolerance
@@ -84,10 +80,12 @@ void apply_warm_start(std::vector<SolverContact> &contacts, std::vector<SolverBo
 
 // sweep `contacts` in `order` (the forward order; alternate sweeps reverse it) until converged
 // or max_sweeps; npoints_global is the number of points over all ranks (0: nothing to solve);
-// blocks (may be null): the cells solved together with their elastic points
+// blocks (may be null): the cells solved together with their elastic points; tile_of (order
+// random_tiles; indexed like contacts): each point's tile
 NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<int> &order,
                       std::vector<SolverBody> &bodies, const NlgsOptions &options, RankExchange &exchange,
-                      long long npoints_global, const BodyBlocks *blocks = nullptr);
+                      long long npoints_global, const BodyBlocks *blocks = nullptr,
+                      const std::vector<int> *tile_of = nullptr);
 
 }    // namespace bcm
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <utility>
 
 namespace bcm {
 
@@ -46,6 +47,13 @@ inline Rng stream(std::uint64_t seed, std::uint64_t index)
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   z ^= z >> 31;
   return Rng(z);
+}
+
+// the n items from v in a random permutation (Fisher-Yates, with uniform01: the same on every
+// platform)
+template <class T> void shuffle(T *v, int n, Rng &rng)
+{
+  for (int k = n - 1; k > 0; k--) std::swap(v[k], v[int(uniform01(rng) * (k + 1))]);
 }
 
 }    // namespace bcm

@@ -258,8 +258,9 @@ TEST_F(BadInput, WallsAndTimeStep)
       {"dtneg", "fix nscd all bcm/nscd", "f f f", "", "needs a positive time step, got timestep -1e-06", "-1e-6"},
       {"groups", "fix nscd all bcm/nscd groups -1", "f f f", "", "groups must be 0 \\(off\\) or a number of iterations, got -1"},
       {"modorder", "fix nscd all bcm/nscd\nfix_modify nscd order sideways", "f f f", "",
-       "order must be forward, alternate, random or random/cell, got sideways"},
+       "order must be forward, alternate, random, random/cell or random/tile, got sideways"},
       {"inverse", "fix nscd all bcm/nscd inverse half", "f f f", "", "inverse must be auto, float or double, got half"},
+      {"tile", "fix nscd all bcm/nscd order random/tile tile 0", "f f f", "", "tile must be a positive distance, got 0"},
   };
   for (const auto &c : cases)
     expect_error(c.name, run_data("walls.data", c.fix, c.boundary, c.before, c.dt), c.pattern);

@@ -325,8 +325,9 @@ TEST_F(BondBCMTest, GluedPileUnderALidIsTheSameSweptInTurnOrAtOnce)
 // lose bonds here and feed energy in.
 TEST_F(BondBCMTest, DensePileHoldsItsBondsAndClosesItsEnergy)
 {
-  // the points swept one by one (in random order), and solved in groups per pair of grains
-  for (const std::string solver : {"order random", "order forward groups 20"}) {
+  // the points swept one by one (in random order, also in tiles of space), and solved in groups per
+  // pair of grains
+  for (const std::string solver : {"order random", "order random/tile tile 0.001", "order forward groups 20"}) {
     SCOPED_TRACE(solver);
     const std::string log = prefix + "pile_broken.txt", steps = prefix + "pile_steps.txt";
     run("clear\nunits si\natom_style hybrid body bcm/cell bond\natom_modify map array\nboundary f f f\n"

@@ -442,11 +442,14 @@ TEST_F(FixNSCDTest, RestartContinuesIdentically)
 
 // LAMMPS reorders the atoms (its spatial sort, migrations, restarts); the points are taken in
 // the order of their cells' IDs, so glued grains (blocks of 10 cells, their K assembled from the
-// points) settle into a box bit for bit the same whether the atoms are sorted or not
+// points) settle into a box bit for bit the same whether the atoms are sorted or not, also in
+// tiles of space (order random/tile)
 TEST_F(FixNSCDTest, GluedGrainsMoveTheSameWhateverTheAtomOrder)
 {
+  for (const std::string order : {"order random", "order random/tile tile 0.001"}) {
+  SCOPED_TRACE(order);
   auto settle = [&](const std::string &sort) {
-    run(glued_grains_input(sort, "tol 1e-4 order random", 300));
+    run(glued_grains_input(sort, "tol 1e-4 " + order, 300));
     return state();
   };
   // whether this rank's cells are stored in the order of their IDs
@@ -464,6 +467,7 @@ TEST_F(FixNSCDTest, GluedGrainsMoveTheSameWhateverTheAtomOrder)
   for (const auto &[tag, c] : sorted) moved = std::max(moved, std::fabs(c.v[2]));
   EXPECT_GT(moved, 1e-3);    // still falling or settling: the points are in play
   EXPECT_EQ(max_dx(unsorted, sorted), 0.0);
+  }
 }
 
 // the sweeps may read each grain's K^-1 in float (inverse float, where a rank's K^-1 are large);
@@ -577,7 +581,7 @@ TEST_F(FixNSCDTest, Errors)
   TEST_FAILURE(".*wall vmax applies to stress walls only.*", command("fix b all bcm/nscd wall zhi fixed 5.0 vmax 1"););
   TEST_FAILURE(".*tol must be positive.*", command("fix b all bcm/nscd tol 0"););
   TEST_FAILURE(".*stall must be 0 \\(off\\) or a number of sweeps, got -1.*", command("fix b all bcm/nscd stall -1"););
-  TEST_FAILURE(".*order must be forward, alternate, random or random/cell, got sideways.*", command("fix_modify nscd order sideways"););
+  TEST_FAILURE(".*order must be forward, alternate, random, random/cell or random/tile, got sideways.*", command("fix_modify nscd order sideways"););
   TEST_FAILURE(".*inverse must be auto, float or double, got half.*", command("fix_modify nscd inverse half"););
   TEST_FAILURE(".*ranks must be gauss-seidel or jacobi, got together.*", command("fix b all bcm/nscd ranks together"););
   TEST_FAILURE(".*Fix nscd bcm/nscd does not support fix_modify mu command.*", command("fix_modify nscd mu 0.1"););

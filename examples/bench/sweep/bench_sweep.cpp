@@ -7,7 +7,8 @@
 // points on each face between two neighbouring grains, between cells drawn at random. Every
 // point is pushed closed (a negative shift), so that every update moves its grains. Prints,
 // for each L, per swept (Coulomb) point and sweep: the sweep in forward order (sorted by its
-// bodies), in one random order, and, as a reference that keeps the K^-1 it reads in the
+// bodies), in one random order, in one random order of tiles of 2 x 2 x 2 grains, each tile's
+// points together (order random/tile), and, as a reference that keeps the K^-1 it reads in the
 // caches, in forward order with every point moved onto the same two grains (the same
 // arithmetic on two K^-1); each with K^-1 read in double, then in float (core/body_blocks.h).
 //   bcm_bench_sweep [L ...]     (default 5 10 16: 1,250, 10,000 and 40,960 cells)
@@ -15,6 +16,7 @@
 #include "core/delassus.h"
 #include "core/nlgs.h"
 #include "core/random.h"
+#include "core/sweep_sequence.h"
 
 #include <algorithm>
 #include <chrono>
@@ -108,8 +110,9 @@ int main(int argc, char **argv)
   std::vector<int> sizes;
   for (int k = 1; k < argc; k++) sizes.push_back(std::atoi(argv[k]));
   if (sizes.empty()) sizes = {5, 10, 16};
-  std::printf("%8s %8s %10s %8s %10s %10s %10s\n", "grains", "cells", "swept pts", "K^-1", "MB", "forward", "random");
-  std::printf("%8s %8s %10s %8s %10s %10s %10s\n", "", "", "", "", "", "(one K^-1)", "");
+  std::printf("%8s %8s %10s %8s %10s %10s %10s %10s\n", "grains", "cells", "swept pts", "K^-1", "MB", "forward", "random",
+              "random");
+  std::printf("%8s %8s %10s %8s %10s %10s %10s %10s\n", "", "", "", "", "", "(one K^-1)", "", "in tiles");
   for (int L : sizes) {
     if (L < 1) {
       std::fprintf(stderr, "bcm_bench_sweep: L must be a positive integer, got %d\n", L);
@@ -123,10 +126,18 @@ int main(int argc, char **argv)
       blocks.build(s.points, s.bodies, storage);
       bcm::prepare_points(s.points, s.bodies, &blocks);
       std::vector<int> shuffled = s.swept;
-      for (int k = int(shuffled.size()) - 1; k > 0; k--)
-        std::swap(shuffled[k], shuffled[int(bcm::uniform01(rng) * (k + 1))]);
+      bcm::shuffle(shuffled.data(), int(shuffled.size()), rng);
       const double forward = time_sweeps(s, s.swept, blocks);
       const double random = time_sweeps(s, shuffled, blocks);
+      // random in tiles of 2 x 2 x 2 grains (order random/tile), by the grain of a point's body a
+      std::vector<int> tile(s.points.size(), 0);
+      const int nt = (L + 1) / 2;
+      for (int k : s.swept) {
+        const int g = s.points[k].a / CELLS, x = g / (L * L), y = (g / L) % L, z = g % L;
+        tile[k] = ((x / 2) * nt + y / 2) * nt + z / 2;
+      }
+      bcm::SweepSequence tiles(bcm::SweepOrder::random_tiles, s.swept, s.points, &tile);
+      const double tiled = time_sweeps(s, tiles.next(0, rng), blocks);
       // the reference: every point moved onto grain 0's and grain 1's cells (the same cells
       // within the grain, the same lever arms), so that all the sweeps read two grains' K^-1
       Sample one = s;
@@ -137,13 +148,14 @@ int main(int argc, char **argv)
       bcm::prepare_points(one.points, one.bodies, &blocks);
       const double cached = time_sweeps(one, one.swept, blocks);
       const int ngrains = L * L * L;
-      std::printf("%8d %8d %10zu %8s %10.1f %10.1f %10.1f\n", ngrains, ngrains * CELLS, s.swept.size(),
+      std::printf("%8d %8d %10zu %8s %10.1f %10.1f %10.1f %10.1f\n", ngrains, ngrains * CELLS, s.swept.size(),
                   storage == bcm::BodyBlocks::Storage::in_double ? "double" : "float", blocks.memory_bytes() / 1e6, forward,
-                  random);
+                  random, tiled);
       std::printf("%8s %8s %10s %8s %10s %10.1f %10s\n", "", "", "", "", "", cached, "");
     }
   }
   std::printf("ns per swept point per sweep, K^-1 read in double or in float (core/body_blocks.h);\n"
-              "(one K^-1): forward order with every point on the same two grains\n");
+              "(one K^-1): forward order with every point on the same two grains;\n"
+              "in tiles: random order of tiles of 2 x 2 x 2 grains, each tile's points together in random order\n");
   return 0;
 }
