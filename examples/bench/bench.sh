@@ -6,7 +6,10 @@
 #     (dense/in.load): how time and memory grow with the sample (the same steps at every size:
 #     the first step also builds every cell's shape and bond corners); only if that sample exists (run
 #     dense/bench.sh, or in.dense alone, first; BCM_DENSE_SAMPLE names another); and the 3 x 3
-#     tiling swept point by point in random order, as the compaction's loading is (5 steps).
+#     tiling swept point by point in random order, as the compaction's loading is (5 steps);
+#     and the sample alone, tiled 3 x 3 and 6 x 6 swept in random order (random1, 3, 6) and in
+#     random order of cubes of space (rtile1, 3, 6: order random/tile, its default tile), 5
+#     steps each, side by side: how the random orders' cost grows.
 # Prints per sample and per build: cells, contact points, sweeps per step, time per step, the
 # solver's set-up per step, ns of the sweeps per contact point per sweep (all points, bond points
 # included) and per swept point (not the bond points a grain's block solves), detection us per
@@ -17,7 +20,8 @@
 # end. BCM_BENCH_RANKS_ONLY=1 runs this part alone.
 # First, the core's sweep alone on synthetic grains (sweep/bench_sweep.cpp, the program
 # bcm_bench_sweep of the first build's folder): ns per swept point per sweep at
-# 1,250, 10,000 and 40,960 cells, in forward and random order, and with every point on the same
+# 1,250, 10,000 and 40,960 cells, in forward and random order, in random order of tiles of
+# 2 x 2 x 2 grains, and with every point on the same
 # two grains (their K^-1 in the caches), each with K^-1 read in double and in float side by
 # side. BCM_BENCH_SWEEP_ONLY=1 runs this part alone.
 # With BCM_PAPER="file upto", also the paper's sample (compaction example, 1000 grains) from that
@@ -64,7 +68,8 @@ printf "%-10s %8s %10s %8s %10s %10s %12s %12s %14s %12s\n" build:case cells poi
   "ns/swept pt" "us/cell detect" "bytes/cell"
 builds=("$@")
 cases=("125 10" "1000 3")
-[ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 20" "random3 5")
+[ -f "$sample" ] && cases+=("dense1 20" "dense3 20" "dense6 20" "random1 5" "rtile1 5" "random3 5" "rtile3 5" "random6 5"
+  "rtile6 5")
 [ -n "${BCM_BENCH_RANKS_ONLY:-}" ] && cases=()
 [ -n "${BCM_PAPER_ONLY:-}" ] && cases=()
 for case in "${cases[@]}"; do
@@ -73,9 +78,10 @@ for case in "${cases[@]}"; do
   for lmp in "${builds[@]}"; do
     b=$((b + 1))
     log=log.bench.$name.$b
-    if [ "${name#dense}" != "$name" ] || [ "${name#random}" != "$name" ]; then
+    if [ "${name#dense}" != "$name" ] || [ "${name#random}" != "$name" ] || [ "${name#rtile}" != "$name" ]; then
       tiles=${name#dense} solver="order forward groups 20"
       [ "${name#random}" = "$name" ] || tiles=${name#random} solver="order random sweeps 3000"
+      [ "${name#rtile}" = "$name" ] || tiles=${name#rtile} solver="order random/tile sweeps 3000"
       rm -rf "out.$name.$b"
       $lmp -in dense/in.load -var sample "$sample" -var tiles "$tiles" -var tiler dense/tile.py -var steps "$steps" \
         -var solver "$solver" -var out "out.$name.$b" -log "$log" -screen none
