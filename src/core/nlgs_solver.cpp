@@ -55,7 +55,6 @@ void split_phases(const std::vector<int> &order, const std::vector<char> &is_sha
   }
 }
 
-
 NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<int> &order,
                       std::vector<SolverBody> &bodies, const NlgsOptions &opt, RankExchange &exchange,
                       long long npoints_global, const BodyBlocks *blocks, const std::vector<int> *tile_of)

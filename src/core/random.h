@@ -1,4 +1,4 @@
-/* BCM core: the random numbers of sample generation.
+/* BCM core: the random numbers of sample generation and of the random sweep orders.
    std::mt19937_64's output sequence is fixed by the C++ standard, and the conversions below are
    our own (the std distributions are not specified bit for bit), so one seed gives the same
    sample with every compiler, on every MPI rank. */
