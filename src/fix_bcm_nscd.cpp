@@ -122,7 +122,7 @@ FixBCMNSCD::FixBCMNSCD(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
 }
 
-// a keyword of the NLGS (tol, sweeps, check, relax, stall, groups, order, ranks, inverse, seed),
+// a keyword of the NLGS (tol, sweeps, check, relax, stall, groups, order, tile, ranks, inverse, seed),
 // from the fix command or from fix_modify; false if `key` is none of them
 bool FixBCMNSCD::solver_keyword(const std::string &key, const std::function<const char *()> &value)
 {

@@ -583,6 +583,7 @@ TEST_F(FixNSCDTest, Errors)
   TEST_FAILURE(".*stall must be 0 \\(off\\) or a number of sweeps, got -1.*", command("fix b all bcm/nscd stall -1"););
   TEST_FAILURE(".*order must be forward, alternate, random, random/cell or random/tile, got sideways.*", command("fix_modify nscd order sideways"););
   TEST_FAILURE(".*inverse must be auto, float or double, got half.*", command("fix_modify nscd inverse half"););
+  TEST_FAILURE(".*tile must be a positive distance, got -0.001.*", command("fix_modify nscd tile -0.001"););
   TEST_FAILURE(".*ranks must be gauss-seidel or jacobi, got together.*", command("fix b all bcm/nscd ranks together"););
   TEST_FAILURE(".*Fix nscd bcm/nscd does not support fix_modify mu command.*", command("fix_modify nscd mu 0.1"););
   TEST_FAILURE(".*fix_modify nscd tol.*", command("fix_modify nscd tol"););
