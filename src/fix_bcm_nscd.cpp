@@ -447,9 +447,11 @@ bcm::NlgsResult FixBCMNSCD::solve()
 // lies at its cell b's predicted centre plus its lever arm (b is never a wall)
 std::vector<int> FixBCMNSCD::point_tiles() const
 {
-  const double edge = settings.tile > 0.0 ? settings.tile : 4.0 * cutoff;
+  // at most 1000 cubes along an axis, so that a tile's index fits an int
+  double edge = settings.tile > 0.0 ? settings.tile : 4.0 * cutoff;
+  for (int d = 0; d < 3; d++) edge = std::max(edge, domain->prd[d] / 1000.0);
   int n[3];
-  for (int d = 0; d < 3; d++) n[d] = std::max(1, std::min(1000, int(std::ceil(domain->prd[d] / edge))));
+  for (int d = 0; d < 3; d++) n[d] = std::max(1, int(std::ceil(domain->prd[d] / edge)));
   std::vector<int> tile(contacts.size());
   for (std::size_t k = 0; k < contacts.size(); k++) {
     const auto &c = contacts[k];
