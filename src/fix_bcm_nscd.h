@@ -74,7 +74,7 @@ class FixBCMNSCD : public Fix {
     double mu = 0.4;              // cell-cell friction unless mu/pair says otherwise
     double regularize = 0.05;     // proximal term of rigid bond points within the sweeps, relative to W
     int seed = 12345;
-    double tile = 0.0;            // order random/tile: the tiles' edge (0: 4 largest cell diameters)
+    double tile = 0.0;            // order random/tile: the tiles' edge (0: 4 neighbour cutoffs)
     bool gauss_seidel = true;     // between ranks (ranks gauss-seidel), else Jacobi
     // how the sweeps read each block's K^-1 (inverse auto, float or double)
     bcm::BodyBlocks::Storage inverse = bcm::BodyBlocks::Storage::by_size;

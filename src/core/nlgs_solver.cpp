@@ -83,9 +83,10 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     for (int g = 0; g < groups.ngroups(); g++) group_shared[g] = is_shared[groups.points_of(g).front()];
   }
 
-  // in random order the phases come in a random order too, the same on every rank, so that no
-  // rank's shared points always come first (doc/Howto_bcm.rst, "Parallel scheme")
-  const bool random_phases = !sequence.fixed();
+  // a fixed order (forward, or its reverse) is split into phases once per step; in random order
+  // the phases come in a random order too, the same on every rank, so that no rank's shared
+  // points always come first (doc/Howto_bcm.rst, "Parallel scheme")
+  const bool fixed = sequence.fixed();
   Rng phase_rng = stream(opt.phase_seed, opt.stream_index);
   std::vector<int> phase_order(nphases);
   std::iota(phase_order.begin(), phase_order.end(), 0);
@@ -111,14 +112,12 @@ NlgsResult nlgs_solve(std::vector<SolverContact> &contacts, const std::vector<in
     if (nphases == 1) {
       q = sweep_part(visit);
     } else {
-      // the ranks sweep their shared points in turn, a phase each; a fixed order (forward, or
-      // its reverse) is split once per step
+      // the ranks sweep their shared points in turn, a phase each
       std::vector<std::vector<int>> *parts = &phase_parts;
-      const bool fixed = sequence.fixed();
       if (fixed) parts = &fixed_parts[sequence.backward(res.sweeps)];
       if (!fixed || parts->empty())
         split_phases(visit, grouped ? group_shared : is_shared, nphases, exchange.own_phase(), *parts);
-      if (random_phases) shuffle(phase_order.data(), nphases, phase_rng);
+      if (!fixed) shuffle(phase_order.data(), nphases, phase_rng);
       for (int p = 0; p < nphases; p++) {
         q.add(sweep_part((*parts)[phase_order[p]]));
         if (p + 1 < nphases) exchange.end_phase(bodies);

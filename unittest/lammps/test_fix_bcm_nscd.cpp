@@ -447,26 +447,26 @@ TEST_F(FixNSCDTest, RestartContinuesIdentically)
 TEST_F(FixNSCDTest, GluedGrainsMoveTheSameWhateverTheAtomOrder)
 {
   for (const std::string order : {"order random", "order random/tile tile 0.001"}) {
-  SCOPED_TRACE(order);
-  auto settle = [&](const std::string &sort) {
-    run(glued_grains_input(sort, "tol 1e-4 " + order, 300));
-    return state();
-  };
-  // whether this rank's cells are stored in the order of their IDs
-  auto in_id_order = [&] { return std::is_sorted(lmp->atom->tag, lmp->atom->tag + lmp->atom->nlocal); };
-  const auto unsorted = settle("atom_modify sort 0 0.0");
-  if (nprocs == 1) EXPECT_TRUE(in_id_order());    // as created (on several ranks, as migrated)
-  // sorted into bins of a fifth of a cell at every step (the lists are rebuilt every step)
-  const auto sorted = settle("atom_modify sort 1 0.00015");
-  int reordered = !in_id_order(), any = 0;
-  MPI_Allreduce(&reordered, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  EXPECT_EQ(any, 1);
-  ASSERT_EQ(unsorted.size(), 80u);
-  ASSERT_EQ(sorted.size(), 80u);
-  double moved = 0.0;
-  for (const auto &[tag, c] : sorted) moved = std::max(moved, std::fabs(c.v[2]));
-  EXPECT_GT(moved, 1e-3);    // still falling or settling: the points are in play
-  EXPECT_EQ(max_dx(unsorted, sorted), 0.0);
+    SCOPED_TRACE(order);
+    auto settle = [&](const std::string &sort) {
+      run(glued_grains_input(sort, "tol 1e-4 " + order, 300));
+      return state();
+    };
+    // whether this rank's cells are stored in the order of their IDs
+    auto in_id_order = [&] { return std::is_sorted(lmp->atom->tag, lmp->atom->tag + lmp->atom->nlocal); };
+    const auto unsorted = settle("atom_modify sort 0 0.0");
+    if (nprocs == 1) EXPECT_TRUE(in_id_order());    // as created (on several ranks, as migrated)
+    // sorted into bins of a fifth of a cell at every step (the lists are rebuilt every step)
+    const auto sorted = settle("atom_modify sort 1 0.00015");
+    int reordered = !in_id_order(), any = 0;
+    MPI_Allreduce(&reordered, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    EXPECT_EQ(any, 1);
+    ASSERT_EQ(unsorted.size(), 80u);
+    ASSERT_EQ(sorted.size(), 80u);
+    double moved = 0.0;
+    for (const auto &[tag, c] : sorted) moved = std::max(moved, std::fabs(c.v[2]));
+    EXPECT_GT(moved, 1e-3);    // still falling or settling: the points are in play
+    EXPECT_EQ(max_dx(unsorted, sorted), 0.0);
   }
 }
 
