@@ -311,6 +311,72 @@ BCM_SCRATCH ClipScratch &clip_scratch()
   return work;
 }
 
+// the incident face of inc (the most opposed to the reference face rf of ref) clipped to the
+// prism over the reference face: its points lie on inc and project into the reference face
+void clip_incident_face(const ConvexBody &ref, int rf, const ConvexBody &inc, std::vector<Vec3> &poly,
+                        std::vector<Vec3> &tmp)
+{
+  const Vec3 &nr = ref.normal[rf];
+  int incf = 0;
+  double most = BIG;
+  for (int f = 0; f < int(inc.faces.size()); ++f) {
+    const double d = inc.normal[f].dot(nr);
+    if (d < most) most = d, incf = f;
+  }
+  poly.clear();
+  for (int v : inc.faces[incf]) poly.push_back(inc.vertices[v]);
+  const auto &rv = ref.faces[rf];
+  for (std::size_t k = 0; k < rv.size() && !poly.empty(); ++k) {
+    const Vec3 &p = ref.vertices[rv[k]], &q = ref.vertices[rv[(k + 1) % rv.size()]];
+    const Vec3 side = (q - p).cross(nr);
+    clip(poly, side, side.dot(p), tmp);
+  }
+}
+
+// depth_in(b, x), or as soon as it is known to exceed `stop`, a value above it
+double depth_below(const ConvexBody &b, const Vec3 &x, double stop)
+{
+  double d = -BIG;
+  for (std::size_t f = 0; f < b.normal.size() && d <= stop; ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
+  return d;
+}
+
+// Whether no axis u can separate the cells by more than `floor`, as the clipped incident face
+// shows (doc/Howto_bcm.rst, "Contact detection"). For y in one cell and x in the other, the
+// separation along u is at most u . (y - x) <= |y - x|; for a point y of one cell inside the
+// other at depth d, at most -d; for a point inside both, at depths d1 and d2, at most -(d1 + d2).
+// The points of the clipped face lie on the incident cell and project into the reference face:
+// each with its projection is a pair; the deepest is a point of one cell in the other; halfway
+// between their centroid and its projection, where the faces have sunk into each other, lies a
+// point that can be inside both. False when none of them shows it.
+bool no_axis_above(const ConvexBody &ref, int rf, const ConvexBody &inc, const std::vector<Vec3> &poly, double floor)
+{
+  if (poly.empty()) return false;
+  const Vec3 &nr = ref.normal[rf];
+  double nearest = BIG, deepest = BIG;
+  const Vec3 *sunk = nullptr;
+  Vec3 c = Vec3::Zero();
+  for (const Vec3 &p : poly) {
+    const double g = nr.dot(p) - ref.offset[rf];
+    nearest = std::min(nearest, std::fabs(g));
+    if (g < deepest) deepest = g, sunk = &p;
+    c += p;
+  }
+  if (nearest <= floor) return true;
+  if (deepest >= 0.0) return false;
+  // (a depth counts inside a cell only: the distance outside can exceed the planes' distance)
+  const double inside = std::min(0.0, floor);
+  if (depth_below(ref, *sunk, inside) <= inside) return true;
+  c /= double(poly.size());
+  const double g = nr.dot(c) - ref.offset[rf];
+  if (g >= 0.0) return false;
+  const Vec3 mid = c - 0.5 * g * nr;
+  const double dr = depth_below(ref, mid, 0.0);
+  if (dr > 0.0) return false;
+  const double stop = std::min(0.0, floor - dr);
+  return depth_below(inc, mid, stop) <= stop;
+}
+
 }    // namespace
 
 int reduce_to_four(ContactPoint *p, int n, const Vec3 &normal)
@@ -384,44 +450,39 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   const double sface = std::max(fa.sep, fb.sep);
   // a face axis unless an edge pair separates clearly more: face contacts give stable manifolds
   const double edge_floor = sface + 1e-4 * size + 0.05 * std::fabs(sface);
-  const EdgeQuery ee = best_edges(a, b, alert, std::min(alert, edge_floor));
-  if (ee.sep > alert) {
-    feature.kind = SeparatingFeature::EDGES, feature.i = ee.ea, feature.j = ee.eb;
-    return false;
-  }
-  if (ee.ea >= 0 && ee.sep > edge_floor) {
-    const auto &ea = a.edges[ee.ea], &eb = b.edges[ee.eb];
-    Vec3 ca, cb;
-    closest_points(a.vertices[ea.a], a.vertices[ea.b] - a.vertices[ea.a], b.vertices[eb.a],
-                   b.vertices[eb.b] - b.vertices[eb.a], ca, cb);
-    m.normal = ee.axis;
-    m.kind = ContactManifold::EDGE_EDGE;
-    m.points[0] = {0.5 * (ca + cb), ee.sep};
-    m.npoints = 1;
-    return true;
-  }
+  const double floor = std::min(alert, edge_floor);
 
   // reference face: A's unless B's separates clearly more (a bias keeps the choice stable)
   const bool ref_a = fa.sep >= fb.sep - 1e-4 * size;
   const ConvexBody &ref = ref_a ? a : b, &inc = ref_a ? b : a;
   const int rf = ref_a ? fa.face : fb.face;
   const Vec3 nr = ref.normal[rf];
-  int incf = 0;
-  double most = BIG;
-  for (int f = 0; f < int(inc.faces.size()); ++f) {
-    const double d = inc.normal[f].dot(nr);
-    if (d < most) most = d, incf = f;
-  }
   ClipScratch &work = clip_scratch();
-  std::vector<Vec3> &poly = work.poly, &tmp = work.tmp;
-  poly.clear();
-  for (int v : inc.faces[incf]) poly.push_back(inc.vertices[v]);
-  const auto &rv = ref.faces[rf];
-  for (std::size_t k = 0; k < rv.size() && !poly.empty(); ++k) {
-    const Vec3 &p = ref.vertices[rv[k]], &q = ref.vertices[rv[(k + 1) % rv.size()]];
-    const Vec3 side = (q - p).cross(nr);
-    clip(poly, side, side.dot(p), tmp);
+  std::vector<Vec3> &poly = work.poly;
+  clip_incident_face(ref, rf, inc, poly, work.tmp);
+
+  // the edge pairs, unless the clipped face shows that none can pass the floor (a margin covers
+  // rounding); cells of unknown inradius, the tests' reference, are searched in full
+  const bool shortcut = a.inradius >= 0.0 && b.inradius >= 0.0;
+  if (!shortcut || !no_axis_above(ref, rf, inc, poly, floor - 1e-9 * size)) {
+    const EdgeQuery ee = best_edges(a, b, alert, floor);
+    if (ee.sep > alert) {
+      feature.kind = SeparatingFeature::EDGES, feature.i = ee.ea, feature.j = ee.eb;
+      return false;
+    }
+    if (ee.ea >= 0 && ee.sep > edge_floor) {
+      const auto &ea = a.edges[ee.ea], &eb = b.edges[ee.eb];
+      Vec3 ca, cb;
+      closest_points(a.vertices[ea.a], a.vertices[ea.b] - a.vertices[ea.a], b.vertices[eb.a],
+                     b.vertices[eb.b] - b.vertices[eb.a], ca, cb);
+      m.normal = ee.axis;
+      m.kind = ContactManifold::EDGE_EDGE;
+      m.points[0] = {0.5 * (ca + cb), ee.sep};
+      m.npoints = 1;
+      return true;
+    }
   }
+
   std::vector<ContactPoint> &pts = work.points;
   pts.clear();
   for (const Vec3 &p : poly) {

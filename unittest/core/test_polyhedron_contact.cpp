@@ -529,3 +529,62 @@ TEST(PolyhedronContact, TheReferenceFaceIsTheBestFaceOfAFullSearch)
   }
   EXPECT_GT(faces, 1000);
 }
+
+TEST(PolyhedronContact, FacesSunkIntoEachOtherSkipNoEdgePairThatSeparatesMore)
+{
+  // Two halves of a hull that shared a face, as the cells of a broken bond: one tilted by up to
+  // 1 rad about a point of the face, shifted along it, and sunk into the other by up to 2% of
+  // the size (or kept apart by up to 1%): from faces flat on each other to rims meeting edge on
+  // edge. collide leaves the edge pairs out when the clipped face
+  // shows that none can separate the cells by more than the face does; the contact and the
+  // separating feature are those of the full search, bit for bit, over contacts of both kinds
+  Rng rng(31);
+  const double alert = 0.02;
+  int face_contacts = 0, edge_contacts = 0, sunk = 0;
+  for (int t = 0; t < 400; ++t) {
+    std::vector<Vec3> top, bottom;
+    for (int k = 0; k < 8; ++k) {
+      const double phi = 2.0 * M_PI * (k + uniform(rng, -0.3, 0.3)) / 8.0;
+      const Vec3 rim(0.5 * std::cos(phi), 0.5 * std::sin(phi), 0.0);
+      top.push_back(rim), bottom.push_back(rim);
+    }
+    for (int k = 0; k < 10; ++k) {
+      Vec3 u = unit_vector(rng);
+      u.z() = std::fabs(u.z()) + 0.05;
+      top.push_back(0.5 * u);
+      bottom.push_back(Vec3(0.5 * u.x(), 0.5 * u.y(), -0.5 * u.z()));
+    }
+    const Polyhedron ha = convex_hull(top), hb0 = convex_hull(bottom);
+    const double scale = std::pow(10.0, uniform(rng, -3.0, 0.0));    // tilts of 1e-4 to 1 rad
+    const Vec3 pivot(uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), 0.0);
+    const Quat tilt(Eigen::AngleAxisd(scale * uniform(rng, 0.0, 1.0), Vec3(unit_vector(rng).x(), unit_vector(rng).y(), 0.0).normalized()));
+    const double depth = uniform(rng, -0.01, 0.02);
+    const double slide = t % 2 ? 0.05 : 0.5;
+    const Vec3 shift(uniform(rng, -slide, slide), uniform(rng, -slide, slide), depth);
+    Polyhedron hb = hb0;
+    for (Vec3 &v : hb.vertices) v = tilt * (v - pivot) + pivot + shift;
+    const ConvexBody a = convex_body(ha, mass_properties(ha).centroid);
+    const ConvexBody b = convex_body(hb, mass_properties(hb).centroid);
+    ASSERT_GE(a.inradius, 0.0);
+    ASSERT_GE(b.inradius, 0.0);
+    ConvexBody a_full = a, b_full = b;
+    a_full.inradius = b_full.inradius = -1.0;
+    for (const bool swapped : {false, true}) {
+      ContactManifold fast, full;
+      SeparatingFeature ff, fs;
+      const bool cs = swapped ? collide(b, a, alert, fast, &fs) : collide(a, b, alert, fast, &fs);
+      const bool cf = swapped ? collide(b_full, a_full, alert, full, &ff) : collide(a_full, b_full, alert, full, &ff);
+      expect_same_manifold(cf, full, cs, fast, t, swapped);
+      EXPECT_TRUE(fs.kind == ff.kind && fs.i == ff.i && fs.j == ff.j && fs.face_a == ff.face_a && fs.face_b == ff.face_b)
+          << "trial " << t;
+      if (!cf) continue;
+      face_contacts += full.kind != ContactManifold::EDGE_EDGE;
+      edge_contacts += full.kind == ContactManifold::EDGE_EDGE;
+      sunk += depth > 0.0;
+    }
+  }
+  EXPECT_GT(face_contacts, 400);
+  EXPECT_GT(edge_contacts, 10);
+  EXPECT_GT(sunk, 300);
+  std::printf("face contacts %d, edge contacts %d, sunk in %d\n", face_contacts, edge_contacts, sunk);
+}
