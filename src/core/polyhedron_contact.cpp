@@ -501,12 +501,13 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   if (gmin > sref + 1e-9 * size && sref <= alert) {
     Vec3 x = Vec3::Zero();
     double least = BIG;
+    // (a vertex is left as soon as its depth is known not to be the least)
     for (const Vec3 &v : inc.vertices) {
-      const double d = depth_in(ref, v);
+      const double d = depth_below(ref, v, least);
       if (d < least) least = d, x = v - 0.5 * sref * nr;
     }
     for (const Vec3 &v : ref.vertices) {
-      const double d = depth_in(inc, v);
+      const double d = depth_below(inc, v, least);
       if (d < least) least = d, x = v + 0.5 * sref * nr;
     }
     pts.push_back({x, sref});
