@@ -509,7 +509,9 @@ void FixBCMNSCD::break_bonds()
     released += stored[k];
   }
   if (bond->process_broken(mine) > 0) {
-    next_reneighbor = update->ntimestep + 1;
+    // a broken bond's cells are a pair of the neighbor list already, unless special_bonds keeps
+    // bonded pairs out of it (lj and coul 0)
+    if (neighbor->special_flag[1] == 0) next_reneighbor = update->ntimestep + 1;
     MPI_Allreduce(&released, &released_all, 1, MPI_DOUBLE, MPI_SUM, world);
     // what the broken bonds stored leaves the account as released, not as dissipated
     energy.released += released_all;

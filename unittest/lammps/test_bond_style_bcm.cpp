@@ -6,6 +6,7 @@
 #include "input.h"
 #include "lammps.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "variable.h"
 
 #include "core/primitives.h"
@@ -149,24 +150,35 @@ TEST_F(BondBCMTest, RowBreaksInShearAtCsS)
 TEST_F(BondBCMTest, BrokenFaceSlidesWithCoulombFriction)
 {
   // after a shear break the faces are frictional contacts: pressed by P, the middle cube slides
-  // when the shear passes 2 mu P and accelerates at (F - 2 mu P) / m
-  row(3, "1 2.0 1.0" + stiff(2.0, 1.0));
+  // when the shear passes 2 mu P and accelerates at (F - 2 mu P) / m. Bonded pairs kept in the
+  // neighbor list (special_bonds 1), the broken faces are contacts at the next step without
+  // a new list; kept out of it (0), the break has the list rebuilt at the next step; the same
+  // motion both ways, within the tolerance (on 2 ranks the rebuild exchanges the cells anew)
   const double mu = 0.4, P = 3.0;
-  run(fmt::format("variable F equal 4.0\nvariable hF equal -0.5*v_F\n"
-                  "group outer id 1 3\ngroup mid id 2\ngroup left id 1\ngroup right id 3\n"
-                  "fix p1 outer addforce 0 v_hF 0\nfix p2 mid addforce 0 v_F 0\n"
-                  "fix pl left addforce {} 0 0\nfix pr right addforce {} 0 0\n"
-                  "fix nscd all bcm/nscd mu {} tol 1e-8\ntimestep 0.01\nrun 1 post no",
-                  P, -P, mu));
-  EXPECT_EQ(eq("c_cb[4]"), 2.0);    // F/2 = 2 > C_s S = 1: both broke in shear at once
-  run("run 20 post no");
-  const double v1 = eq("vy[2]-vy[1]");
-  run("run 20 post no");
-  const double v2 = eq("vy[2]-vy[1]");
-  // relative acceleration (while the faces still overlap): middle (F - 2 mu P)/1, outer
-  // (-F/2 + mu P)/1
-  const double expect = (4.0 - 2 * mu * P) - (-2.0 + mu * P);
-  EXPECT_NEAR((v2 - v1) / 0.2 / expect, 1.0, 0.01);
+  double dv[2];
+  for (int kept = 1; kept >= 0; kept--) {
+    run("clear");
+    row(3, "1 2.0 1.0" + stiff(2.0, 1.0));
+    run(fmt::format("special_bonds lj {0} {0} {0} coul {0} {0} {0}\n"
+                    "variable F equal 4.0\nvariable hF equal -0.5*v_F\n"
+                    "group outer id 1 3\ngroup mid id 2\ngroup left id 1\ngroup right id 3\n"
+                    "fix p1 outer addforce 0 v_hF 0\nfix p2 mid addforce 0 v_F 0\n"
+                    "fix pl left addforce {1} 0 0\nfix pr right addforce {2} 0 0\n"
+                    "fix nscd all bcm/nscd mu {3} tol 1e-8\ntimestep 0.01\nrun 2 post no",
+                    kept, P, -P, mu));
+    EXPECT_EQ(eq("c_cb[4]"), 2.0);    // F/2 = 2 > C_s S = 1: both broke in shear at once
+    EXPECT_EQ(lmp->neighbor->lastcall, kept ? 0 : 2) << "special_bonds " << kept;
+    run("run 20 post no");
+    const double v1 = eq("vy[2]-vy[1]");
+    run("run 20 post no");
+    const double v2 = eq("vy[2]-vy[1]");
+    // relative acceleration (while the faces still overlap): middle (F - 2 mu P)/1, outer
+    // (-F/2 + mu P)/1
+    const double expect = (4.0 - 2 * mu * P) - (-2.0 + mu * P);
+    EXPECT_NEAR((v2 - v1) / 0.2 / expect, 1.0, 0.01) << "special_bonds " << kept;
+    dv[kept] = v2;
+  }
+  EXPECT_NEAR(dv[0], dv[1], 1e-6 * std::fabs(dv[1]));
 }
 
 TEST_F(BondBCMTest, RestartKeepsBrokenBondsAndCounters)
