@@ -389,8 +389,9 @@ TEST(PolyhedronContact, EdgesThatCannotSeparateLeftOutChangeNotTheContact)
 {
   // the edge search leaves out the edges whose pairs cannot separate the cells by more than the
   // face axes do (the ball inside the other cell bounds that); a cell whose ball is unknown
-  // (inradius < 0) has its edges searched in full: both give the same contact and the same
-  // separating feature, bit for bit, over random hulls pushed into each other while turning
+  // (inradius < 0) has its edges searched in full, with no shortcut from the clipped face's
+  // bound either: both give the same contact and the same separating feature, bit for bit,
+  // over random hulls pushed into each other while turning
   Rng rng(13);
   const double alert = 0.02;
   int contacts = 0, edge_contacts = 0, edge_separated = 0;
