@@ -73,10 +73,10 @@ void move_placed(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBod
   out.inradius = body.inradius;
 }
 
-double depth_in(const ConvexBody &b, const Vec3 &x)
+double depth_in(const ConvexBody &b, const Vec3 &x, double stop)
 {
   double d = -std::numeric_limits<double>::max();
-  for (std::size_t f = 0; f < b.normal.size(); ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
+  for (std::size_t f = 0; f < b.normal.size() && d <= stop; ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
   return d;
 }
 

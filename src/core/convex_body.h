@@ -5,6 +5,8 @@
 
 #include "core/polyhedron.h"
 
+#include <limits>
+
 namespace bcm {
 
 struct ConvexBody {
@@ -29,8 +31,8 @@ struct ConvexBody {
 double memory_bytes(const ConvexBody &b);
 
 // the largest signed distance of x to b's face planes: < 0 inside b (minus the depth), else a
-// lower bound of the distance to b
-double depth_in(const ConvexBody &b, const Vec3 &x);
+// lower bound of the distance to b; or, as soon as it is known to exceed `stop`, a value above it
+double depth_in(const ConvexBody &b, const Vec3 &x, double stop = std::numeric_limits<double>::max());
 
 // `shape` in the world frame; `center` a point inside it (the cell's centroid)
 ConvexBody convex_body(const Polyhedron &shape, const Vec3 &center);

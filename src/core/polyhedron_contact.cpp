@@ -333,14 +333,6 @@ void clip_incident_face(const ConvexBody &ref, int rf, const ConvexBody &inc, st
   }
 }
 
-// depth_in(b, x), or as soon as it is known to exceed `stop`, a value above it
-double depth_below(const ConvexBody &b, const Vec3 &x, double stop)
-{
-  double d = -BIG;
-  for (std::size_t f = 0; f < b.normal.size() && d <= stop; ++f) d = std::max(d, b.normal[f].dot(x) - b.offset[f]);
-  return d;
-}
-
 // Whether no axis u can separate the cells by more than `floor`, as the clipped incident face
 // shows (doc/Howto_bcm.rst, "Contact detection"). For y in one cell and x in the other, the
 // separation along u is at most u . (y - x) <= |y - x|; for a point y of one cell inside the
@@ -366,15 +358,15 @@ bool no_axis_above(const ConvexBody &ref, int rf, const ConvexBody &inc, const s
   if (deepest >= 0.0) return false;
   // (a depth counts inside a cell only: the distance outside can exceed the planes' distance)
   const double inside = std::min(0.0, floor);
-  if (depth_below(ref, *sunk, inside) <= inside) return true;
+  if (depth_in(ref, *sunk, inside) <= inside) return true;
   c /= double(poly.size());
   const double g = nr.dot(c) - ref.offset[rf];
   if (g >= 0.0) return false;
   const Vec3 mid = c - 0.5 * g * nr;
-  const double dr = depth_below(ref, mid, 0.0);
+  const double dr = depth_in(ref, mid, 0.0);
   if (dr > 0.0) return false;
   const double stop = std::min(0.0, floor - dr);
-  return depth_below(inc, mid, stop) <= stop;
+  return depth_in(inc, mid, stop) <= stop;
 }
 
 }    // namespace
@@ -503,11 +495,11 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
     double least = BIG;
     // (a vertex is left as soon as its depth is known not to be the least)
     for (const Vec3 &v : inc.vertices) {
-      const double d = depth_below(ref, v, least);
+      const double d = depth_in(ref, v, least);
       if (d < least) least = d, x = v - 0.5 * sref * nr;
     }
     for (const Vec3 &v : ref.vertices) {
-      const double d = depth_below(inc, v, least);
+      const double d = depth_in(inc, v, least);
       if (d < least) least = d, x = v + 0.5 * sref * nr;
     }
     pts.push_back({x, sref});

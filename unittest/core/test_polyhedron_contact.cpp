@@ -494,6 +494,10 @@ TEST(ConvexBody, DepthInIsTheDepthInsideAndALowerBoundOfTheDistanceOutside)
   EXPECT_NEAR(depth_in(cube, Vec3(0.7, 0, 0)), 0.2, 1e-15);
   // beside an edge: 0.2 from both face planes, 0.2 sqrt(2) from the cube
   EXPECT_NEAR(depth_in(cube, Vec3(0.7, 0.7, 0)), 0.2, 1e-15);
+  // with a stop: the depth itself when it is at most the stop, else some value above the stop
+  EXPECT_EQ(depth_in(cube, Vec3(0.4, -0.1, 0.2), 0.0), depth_in(cube, Vec3(0.4, -0.1, 0.2)));
+  EXPECT_GT(depth_in(cube, Vec3(0.4, -0.1, 0.2), -0.2), -0.2);
+  EXPECT_GT(depth_in(cube, Vec3(0.7, 0, 0), 0.0), 0.0);
 }
 
 TEST(PolyhedronContact, TheReferenceFaceIsTheBestFaceOfAFullSearch)
