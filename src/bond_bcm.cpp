@@ -335,6 +335,7 @@ void *BondBCM::extract(const char *str, int &dim)
 void BondBCM::check_faces(double alert) const
 {
   const double COS_MAX_ANGLE = std::cos(10.0 * M_PI / 180.0);
+  const double MAX_OPENING = 0.1;    // of the smaller cell's radius
   const BodyBCMCell *cells = BodyBCMCell::of(atom);
   const tagint *tag = atom->tag;
   // no bond twice: the pairs of every rank, gathered once per run
@@ -366,12 +367,14 @@ void BondBCM::check_faces(double alert) const
       const bcm::ConvexBody B = bcm::convex_body(cells->lab_shape(atom->body[j]), bcm::Vec3(xb[0], xb[1], xb[2]));
       double dmax = 0.0;
       for (int v : A.faces[fa]) dmax = std::max(dmax, std::fabs(B.normal[fb].dot(A.vertices[v]) - B.offset[fb]));
-      // loose bounds: an intact face may have opened on one side (capped points) in a run before
-      if (A.normal[fa].dot(B.normal[fb]) > -COS_MAX_ANGLE || dmax > alert ||
+      // loose bounds: an intact face may have opened on one side (capped points) in a run before,
+      // by more than the alert distance in a loaded packing; a misnamed face is a cell size away
+      const double apart = std::max(alert, MAX_OPENING * std::min(atom->radius[i], atom->radius[j]));
+      if (A.normal[fa].dot(B.normal[fb]) > -COS_MAX_ANGLE || dmax > apart ||
           std::fabs(A.area[fa] - B.area[fb]) > 1e-3 * A.area[fa])
         error->one(FLERR,
                    "Bond {}-{}: face {} of cell {} and face {} of cell {}, named by their neighbour IDs, do not "
-                   "coincide (a vertex {:.3g} from the other plane, alert distance {:.3g}; areas {:.6g} and {:.6g})",
-                   ta, tb, fa + 1, ta, fb + 1, tb, dmax, alert, A.area[fa], B.area[fb]);
+                   "coincide (a vertex {:.3g} from the other plane, at most {:.3g}; areas {:.6g} and {:.6g})",
+                   ta, tb, fa + 1, ta, fb + 1, tb, dmax, apart, A.area[fa], B.area[fb]);
     }
 }

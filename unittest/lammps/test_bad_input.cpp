@@ -178,6 +178,23 @@ TEST_F(BadInput, FaceNeighboursAndBondsThatDoNotMatchTheCells)
   expect_error_with_data("twice", edit(base, "Bonds", "\n2 1 1 3\n", "\n2 1 4 1\n"), "Bond 1-4 is listed twice");
 }
 
+// an intact bond's faces may have opened on one side in a loaded run (points at their caps), by
+// more than the alert distance: a data or restart file written there goes on; a tenth of the
+// cell radius is still caught (the 0.1 mm move above)
+TEST_F(BadInput, BondedFacesOpenedByMoreThanTheAlertDistanceRun)
+{
+  const std::string atom1 = line_of(base, "1 1 ");
+  std::istringstream fields(atom1);
+  std::string id, type, x, y, z;
+  fields >> id >> type >> x >> y >> z;
+  // 10 um: ten times the alert distance, under 10% of any cell radius of 1 mm grains of 4 cells
+  spit("opened.data", edit(base, "Atoms", " " + z + " ", " " + std::to_string(std::stod(z) + 1e-5) + " "));
+  for (int np : {1, 2}) {
+    const Outcome o = run_lmp("opened", run_data("opened.data", "fix nscd all bcm/nscd alert 1e-6"), np);
+    EXPECT_EQ(o.status, 0) << o.output.substr(o.output.size() > 3000 ? o.output.size() - 3000 : 0);
+  }
+}
+
 // cell shapes that are not polyhedra a solver can use: a zero-length edge, a coordinate out of
 // the range the checks handle
 TEST_F(BadInput, CellShapesWithAZeroLengthEdgeOrOutOfRange)
