@@ -1,9 +1,48 @@
 /* BCM core: the points of a bonded face. */
 #include "core/bond_face.h"
 
+#include <algorithm>
+#include <limits>
 #include <vector>
 
 namespace bcm {
+
+namespace {
+// b's vertex of the same tessellation vertex as each corner of a. The two faces are the same
+// polygon, run the other way round: of the 2n ways of laying one on the other in order, the one
+// that brings all the vertices closest. A face opened or slid by more than its shortest edge
+// (a Voronoi face can have edges of 1e-4 of its size) still pairs as it was glued, where the
+// vertex of b nearest to each corner may not; faces of other vertex counts pair that way.
+void pair_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb, BondCorners &c)
+{
+  const std::vector<int> &pa = a.faces[fa], &pb = b.faces[fb];
+  const int n = int(pa.size());
+  if (int(pb.size()) != n) {
+    for (int k = 0; k < c.npoints; k++) {
+      const Vec3 &xa = a.vertices[c.va[k]];
+      int w = pb[0];
+      for (int u : pb)
+        if ((b.vertices[u] - xa).squaredNorm() < (b.vertices[w] - xa).squaredNorm()) w = u;
+      c.vb[k] = w;
+    }
+    return;
+  }
+  // vertex q of a's face on vertex (o + dir q) mod n of b's
+  double best = std::numeric_limits<double>::max();
+  int best_o = 0, best_dir = -1;
+  for (const int dir : {-1, 1})
+    for (int o = 0; o < n; o++) {
+      double d2 = 0.0;
+      for (int q = 0; q < n && d2 < best; q++)
+        d2 += (b.vertices[pb[((o + dir * q) % n + n) % n]] - a.vertices[pa[q]]).squaredNorm();
+      if (d2 < best) best = d2, best_o = o, best_dir = dir;
+    }
+  for (int k = 0; k < c.npoints; k++) {
+    const int q = int(std::find(pa.begin(), pa.end(), c.va[k]) - pa.begin());
+    c.vb[k] = pb[((best_o + best_dir * q) % n + n) % n];
+  }
+}
+}    // namespace
 
 BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb, const ConvexBody *a_frame)
 {
@@ -21,13 +60,9 @@ BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int f
     // a kept point is one of the face's vertices, copied bit for bit
     for (int v : face)
       if (chooser.vertices[v] == pts[k].x) c.va[k] = v;
-    // b's vertex nearest to it: the same vertex of the tessellation
-    const Vec3 &xa = a.vertices[c.va[k]];
-    int w = b.faces[fb][0];
-    for (int u : b.faces[fb])
-      if ((b.vertices[u] - xa).squaredNorm() < (b.vertices[w] - xa).squaredNorm()) w = u;
-    c.vb[k] = w;
+    c.vb[k] = -1;
   }
+  pair_corners(a, fa, b, fb, c);
   return c;
 }
 

@@ -24,9 +24,9 @@ struct BondFace {
 };
 
 // face fa of a, glued to face fb of b: at most 4 corners of fa spanning the largest area (the
-// gaps play no part), each with b's vertex nearest to it. The corners are chosen on a_frame, a
-// in its body frame, if given: round-off in a's pose can tip a near tie between two choices,
-// and the choice must not depend on when it is made
+// gaps play no part), each with the vertex of b's face laid on it (bond_face.cpp). The corners
+// are chosen on a_frame, a in its body frame, if given: round-off in a's pose can tip a near
+// tie between two choices, and the choice must not depend on when it is made
 BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb, const ConvexBody *a_frame = nullptr);
 
 // the bond's points with a and b where they are now

@@ -22,14 +22,18 @@ int face_with_normal(const ConvexBody &b, const Vec3 &n)
   return -1;
 }
 // a prism of unit length along x from x0, on a regular hexagon of unit radius turned by phase
-ConvexBody hexagonal_prism(double x0, double phase)
+ConvexBody prism(double x0, const std::vector<double> &angles)
 {
   std::vector<Vec3> p;
-  for (int k = 0; k < 6; k++) {
-    const double t = 2.0 * M_PI * k / 6.0 + phase;
+  for (const double t : angles)
     for (const double x : {x0, x0 + 1.0}) p.emplace_back(x, std::cos(t), std::sin(t));
-  }
   return convex_body(convex_hull(p), Vec3(x0 + 0.5, 0.0, 0.0));
+}
+ConvexBody hexagonal_prism(double x0, double phase)
+{
+  std::vector<double> angles;
+  for (int k = 0; k < 6; k++) angles.push_back(2.0 * M_PI * k / 6.0 + phase);
+  return prism(x0, angles);
 }
 }    // namespace
 
@@ -141,4 +145,40 @@ TEST(BondFace, CornersChosenInTheBodyFrameDoNotDependOnThePose)
   // the placed face alone tips the tie in some poses (what the body frame is for)
   std::printf("[ corners ] the placed face chose other corners in %d of 200 poses\n", differ_placed);
   EXPECT_GT(differ_placed, 0);
+}
+
+TEST(BondFace, AFaceSlidByMoreThanItsShortestEdgePairsItsCornersAsGlued)
+{
+  // a square face with one corner cut by an edge of 1e-4 (a Voronoi face can have such edges),
+  // b slid along that edge by 0.6 of it either way: b's vertex nearest to the corner at one end
+  // of the edge is the other end's, but each corner must pair with its own, the opening of every
+  // corner being the slide
+  const double cut = 1e-4;
+  const std::vector<double> angles = {0.25 * M_PI, 0.75 * M_PI, 1.25 * M_PI, 1.75 * M_PI, 1.75 * M_PI + cut};
+  const ConvexBody a = prism(-1.0, angles), b0 = prism(0.0, angles);
+  const int fa = face_with_normal(a, Vec3::UnitX()), fb = face_with_normal(b0, -Vec3::UnitX());
+  ASSERT_GE(fa, 0);
+  ASSERT_GE(fb, 0);
+  ASSERT_EQ(a.faces[fa].size(), 5u);
+  const Vec3 edge = Vec3(0.0, std::cos(angles[4]), std::sin(angles[4])) - Vec3(0.0, std::cos(angles[3]), std::sin(angles[3]));
+  int ends_paired = 0;
+  for (const double along : {0.6, -0.6}) {
+    const Vec3 slide = along * edge + Vec3(2e-5, 0.0, 0.0);    // and opened by a fifth of the edge
+    ConvexBody b;
+    place(b0, Mat3::Identity(), slide, b);
+    const BondCorners c = bond_corners(a, fa, b, fb);
+    const BondFace f = bond_face(a, b, c);
+    ASSERT_EQ(f.points.npoints, 4);
+    for (int k = 0; k < 4; k++) {
+      EXPECT_NEAR((f.opening[k] - slide).norm(), 0.0, 1e-15) << "corner " << k << ", slide " << along;
+      const Vec3 &x = a.vertices[c.va[k]];
+      // the corner is an end of the short edge, and b's other end is nearer to it than its own
+      if (x.y() > 0.0 && x.z() < 0.0) {
+        double nearest = 1e300;
+        for (int u : b.faces[fb]) nearest = std::min(nearest, (b.vertices[u] - x).norm());
+        ends_paired += nearest < (b.vertices[c.vb[k]] - x).norm();
+      }
+    }
+  }
+  EXPECT_EQ(ends_paired, 1);    // one of the two slides moves the other end onto the corner
 }
