@@ -60,7 +60,6 @@ BondCorners bond_corners(const ConvexBody &a, int fa, const ConvexBody &b, int f
     // a kept point is one of the face's vertices, copied bit for bit
     for (int v : face)
       if (chooser.vertices[v] == pts[k].x) c.va[k] = v;
-    c.vb[k] = -1;
   }
   pair_corners(a, fa, b, fb, c);
   return c;
