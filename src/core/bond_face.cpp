@@ -9,8 +9,8 @@ namespace bcm {
 
 namespace {
 // b's vertex of the same tessellation vertex as each corner of a. The two faces are the same
-// polygon, run the other way round: of the 2n ways of laying one on the other in order, the one
-// that brings all the vertices closest. A face opened or slid by more than its shortest edge
+// polygon, run the other way round (both cells' faces turn outwards): of the n ways of laying
+// one on the other in that order, the one that brings all the vertices closest. A face opened or slid by more than its shortest edge
 // (a Voronoi face can have edges of 1e-4 of its size) still pairs as it was glued, where the
 // vertex of b nearest to each corner may not; faces of other vertex counts pair that way.
 void pair_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb, BondCorners &c)
@@ -27,19 +27,18 @@ void pair_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb, Bond
     }
     return;
   }
-  // vertex q of a's face on vertex (o + dir q) mod n of b's
+  // vertex q of a's face on vertex (o - q) mod n of b's
+  const auto on_b = [n](int o, int q) { return ((o - q) % n + n) % n; };
   double best = std::numeric_limits<double>::max();
-  int best_o = 0, best_dir = -1;
-  for (const int dir : {-1, 1})
-    for (int o = 0; o < n; o++) {
-      double d2 = 0.0;
-      for (int q = 0; q < n && d2 < best; q++)
-        d2 += (b.vertices[pb[((o + dir * q) % n + n) % n]] - a.vertices[pa[q]]).squaredNorm();
-      if (d2 < best) best = d2, best_o = o, best_dir = dir;
-    }
+  int best_o = 0;
+  for (int o = 0; o < n; o++) {
+    double d2 = 0.0;
+    for (int q = 0; q < n && d2 < best; q++) d2 += (b.vertices[pb[on_b(o, q)]] - a.vertices[pa[q]]).squaredNorm();
+    if (d2 < best) best = d2, best_o = o;
+  }
   for (int k = 0; k < c.npoints; k++) {
     const int q = int(std::find(pa.begin(), pa.end(), c.va[k]) - pa.begin());
-    c.vb[k] = pb[((best_o + best_dir * q) % n + n) % n];
+    c.vb[k] = pb[on_b(best_o, q)];
   }
 }
 }    // namespace
