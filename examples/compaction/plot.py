@@ -22,16 +22,19 @@ def read_csv(path):
     with open(path) as f:
         lines = [l.strip() for l in f if l.strip() and not l.startswith("#")]
     names = lines[0].split(",")
-    # a run that goes on from a restart file appends its header again and repeats the row of
-    # its first step: keep the first row of each step
-    rows, steps = [], set()
+    # a run that goes on from a restart file appends its header again, then rows from the
+    # file's step: those replace the rows of that step and after, which a run stopped later
+    # than its last restart file had written
+    rows, resumed = [], False
     for l in lines[1:]:
         if l == lines[0]:
+            resumed = True
             continue
         r = [float(x) for x in l.split(",")]
-        if r[0] not in steps:
-            steps.add(r[0])
-            rows.append(r)
+        if resumed:
+            rows = [x for x in rows if x[0] < r[0]]
+            resumed = False
+        rows.append(r)
     return {n: [r[k] for r in rows] for k, n in enumerate(names)}
 
 
