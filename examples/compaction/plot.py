@@ -23,8 +23,9 @@ def read_csv(path):
         lines = [l.strip() for l in f if l.strip() and not l.startswith("#")]
     names = lines[0].split(",")
     # a run that goes on from a restart file appends its header again, then rows from the
-    # file's step: those replace the rows of that step and after, which a run stopped later
-    # than its last restart file had written
+    # file's step: those after it replace the rows a run stopped later than its last restart
+    # file had written; the file's step keeps the row of the run that wrote the file (the one
+    # written again at the start has no sweeps or coordination yet)
     rows, resumed = [], False
     for l in lines[1:]:
         if l == lines[0]:
@@ -32,8 +33,10 @@ def read_csv(path):
             continue
         r = [float(x) for x in l.split(",")]
         if resumed:
-            rows = [x for x in rows if x[0] < r[0]]
             resumed = False
+            rows = [x for x in rows if x[0] <= r[0]]
+            if rows and rows[-1][0] == r[0]:
+                continue
         rows.append(r)
     return {n: [r[k] for r in rows] for k, n in enumerate(names)}
 
