@@ -10,9 +10,10 @@ namespace bcm {
 namespace {
 // b's vertex of the same tessellation vertex as each corner of a. The two faces are the same
 // polygon, run the other way round (both cells' faces turn outwards): of the n ways of laying
-// one on the other in that order, the one that brings all the vertices closest. A face opened or slid by more than its shortest edge
-// (a Voronoi face can have edges of 1e-4 of its size) still pairs as it was glued, where the
-// vertex of b nearest to each corner may not; faces of other vertex counts pair that way.
+// one on the other in that order, the one that brings all the vertices closest. A face opened
+// or slid by more than its shortest edge (a Voronoi face can have edges of 1e-4 of its size)
+// still pairs as it was glued, where the vertex of b nearest to each corner may not; faces of
+// other vertex counts pair that way.
 void pair_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb, BondCorners &c)
 {
   const std::vector<int> &pa = a.faces[fa], &pb = b.faces[fb];
@@ -28,7 +29,7 @@ void pair_corners(const ConvexBody &a, int fa, const ConvexBody &b, int fb, Bond
     return;
   }
   // vertex q of a's face on vertex (o - q) mod n of b's
-  const auto on_b = [n](int o, int q) { return ((o - q) % n + n) % n; };
+  const auto on_b = [n](int o, int q) { return (o - q + n) % n; };    // o, q in [0, n)
   double best = std::numeric_limits<double>::max();
   int best_o = 0;
   for (int o = 0; o < n; o++) {
