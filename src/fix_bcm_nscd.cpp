@@ -585,8 +585,8 @@ void FixBCMNSCD::post_run()
 {
   if (nsteps == 0) return;
   // what this fix and its contact history hold, over all ranks, per cell
-  double mine[2] = {memory_usage() + history->memory_usage(), double(atom->nlocal)}, all[2];
-  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  double mine[3] = {memory_usage() + history->memory_usage(), double(atom->nlocal), double(total_edges_bounded)}, all[3];
+  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
   // the cost of a sweep: the time inside the Gauss-Seidel loop; the rest of the solve (blocks,
   // Delassus blocks, warm start, bonds, history) is a cost per step
@@ -596,14 +596,14 @@ void FixBCMNSCD::post_run()
   utils::logmesg(lmp,
                  "Fix bcm/nscd {}: {} steps, {:.1f} sweeps per step, {} not converged, {} relaxed after a stall; "
                  "{}time per step {:.4g} s "
-                 "(detection {:.3g} us per cell, solve set-up {:.3g} s per step, sweeps {:.3g} ns per contact point per sweep, "
+                 "(detection {:.3g} us per cell, {:.0f} edge searches a step left out by a separation bound, solve set-up {:.3g} s per step, sweeps {:.3g} ns per contact point per sweep, "
                  "{:.3g} per swept point); memory {:.0f} bytes per cell\n",
                  id, nsteps, double(total_sweeps) / nsteps, own_nonconverged, stalled,
                  comm->nprocs > 1 ? fmt::format("{} Gauss-Seidel between ranks, {:.1f}% of the points on cells several ranks touch; ",
                                                 gauss_seidel_steps, total_all_points > 0 ? 100.0 * double(total_shared_points) / double(total_all_points) : 0.0)
                                   : "",
                  (time_detect + time_solve) / nsteps,
-                 per_cell, (time_solve - time_sweeps) / nsteps, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
+                 per_cell, all[2] / nsteps, (time_solve - time_sweeps) / nsteps, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -705,7 +705,7 @@ double FixBCMNSCD::memory_usage()
   for (const auto &b : shapes) bytes += bcm::memory_bytes(b);
   for (const auto &kv : body_frame) bytes += bcm::memory_bytes(kv.second);
   bytes += double(bond_corners.size() * (sizeof(bcm::BondCorners) + 2 * sizeof(tagint) + 2 * sizeof(void *)));
-  bytes += double(candidates.capacity() * sizeof(CandidatePair));
+  bytes += double(candidates.capacity() * sizeof(CandidatePair) + pair_motion.capacity() * sizeof(PairMotion));
   bytes += double(contacts.capacity() * sizeof(bcm::SolverContact));
   bytes += double(point_info.capacity() * sizeof(PointInfo) + bond_info.capacity() * sizeof(BondInfo));
   return bytes + blocks.memory_bytes();

@@ -103,8 +103,20 @@ class FixBCMNSCD : public Fix {
   struct CandidatePair {
     int a, b;    // a has the lower ID
     bcm::SeparatingFeature separating;
+    int motion;    // its element of pair_motion once a test has bounded its separation, or -1
   };
   std::vector<CandidatePair> candidates;
+  // per candidate pair whose separation a test has bounded since the list was built: b's pose
+  // in a's frame at its last test and the bound, whose travel is that of b's vertices in a's
+  // frame since (the two cells' common motion, most of theirs in a compaction, does not count)
+  struct PairMotion {
+    bcm::Vec3 x;
+    bcm::Quat q;
+    bcm::SeparationBound bound;
+  };
+  std::vector<PairMotion> pair_motion;
+  void relative_pose(int a, int b, bcm::Vec3 &x, bcm::Quat &q) const;
+  bcm::SeparationBound &moved_bound(const CandidatePair &pair);
   bool candidates_stale = true;    // set up again at the start of a run
   void select_candidates();
   // the bounding spheres of cells a and b are more than `margin` apart
@@ -165,6 +177,7 @@ class FixBCMNSCD : public Fix {
   bigint gauss_seidel_steps = 0;    // on several ranks: the steps Gauss-Seidel between them
   bigint total_shared_points = 0, total_all_points = 0;    // points on shared cells, all points
   bigint total_sweeps, total_point_sweeps, total_swept_sweeps, last_swept, total_cells;
+  bigint total_edges_bounded = 0;    // cell pairs whose edge search a separation bound left out
   double time_detect, time_solve, time_sweeps;    // time_sweeps: inside nlgs_solve, part of time_solve
   int warnings;
 

@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 using namespace LAMMPS_NS;
 using bcm::Mat3;
@@ -143,6 +144,7 @@ void FixBCMNSCD::select_candidates()
   const tagint *tag = atom->tag;
   const double reach = 2.0 * settings.alert + neighbor->skin;
   candidates.clear();
+  pair_motion.clear();
   // cell-cell: each pair once, on the rank owning its lower-tag cell, which keeps its history
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -154,10 +156,30 @@ void FixBCMNSCD::select_candidates()
       if (j >= nlocal && tag[j] < tag[i]) continue;
       const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
       if (spheres_apart(a, b, reach)) continue;
-      candidates.push_back({a, b, bcm::SeparatingFeature()});
+      candidates.push_back({a, b, bcm::SeparatingFeature(), -1});
     }
   }
   candidates_stale = false;
+}
+
+// b's pose in a's frame at the predicted configuration
+void FixBCMNSCD::relative_pose(int a, int b, Vec3 &x, bcm::Quat &q) const
+{
+  const bcm::Quat qa = qm[a].normalized();
+  x = qa.conjugate() * (xm[b] - xm[a]);
+  q = qa.conjugate() * qm[b].normalized();
+}
+
+// a pair's kept separation bound, its travel brought up to the predicted configuration
+bcm::SeparationBound &FixBCMNSCD::moved_bound(const CandidatePair &pair)
+{
+  PairMotion &last = pair_motion[pair.motion];
+  Vec3 x;
+  bcm::Quat q;
+  relative_pose(pair.a, pair.b, x, q);
+  last.bound.travel += bcm::vertex_travel(last.x, last.q, x, q, shapes[pair.b].radius);
+  last.x = x, last.q = q;
+  return last.bound;
 }
 
 void FixBCMNSCD::detect()
@@ -180,7 +202,18 @@ void FixBCMNSCD::detect()
     if (bonded(a, tag[b])) continue;    // an intact bond carries this face
     // exact: a feature that still separates the pair is one the full test would find
     if (cached && bcm::still_separated(shape(a), shape(b), pair.separating, alert)) continue;
-    if (!bcm::collide(shape(a), shape(b), alert, m, &pair.separating)) continue;
+    const bcm::ConvexBody &sa = shape(a), &sb = shape(b);
+    // a pair's bound is kept from the first test that finds one on
+    bcm::SeparationBound first;
+    bcm::SeparationBound &bound = pair.motion >= 0 ? moved_bound(pair) : first;
+    const bool in_contact = bcm::collide(sa, sb, alert, m, &pair.separating, &bound);
+    total_edges_bounded += bound.used;
+    if (pair.motion < 0 && first.less_travel < std::numeric_limits<double>::infinity()) {
+      pair.motion = int(pair_motion.size());
+      pair_motion.push_back({Vec3(), bcm::Quat(), first});
+      relative_pose(a, b, pair_motion.back().x, pair_motion.back().q);
+    }
+    if (!in_contact) continue;
     npairs++;
     add_contacts(a, b, m, a, tag[b], mu_of(type[a], type[b]));
   }

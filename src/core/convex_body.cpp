@@ -80,6 +80,12 @@ double depth_in(const ConvexBody &b, const Vec3 &x, double stop)
   return d;
 }
 
+double vertex_travel(const Vec3 &x0, const Quat &q0, const Vec3 &x1, const Quat &q1, double r)
+{
+  const Quat turn = q1 * q0.conjugate();
+  return (x1 - x0).norm() + 2.0 * r * turn.vec().norm() / turn.norm();
+}
+
 double memory_bytes(const ConvexBody &b)
 {
   double bytes = double(sizeof(ConvexBody) + b.vertices.capacity() * sizeof(Vec3));

@@ -46,6 +46,11 @@ void place(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out
 // only what moves (its faces' vertex lists and areas are body's already)
 void move_placed(const ConvexBody &body, const Mat3 &R, const Vec3 &x, ConvexBody &out);
 
+// the farthest a vertex of a body of bounding radius r about x moves when the body goes from
+// (x0, q0) to (x1, q1), unit quaternions: |x1 - x0| + 2 r sin(theta / 2), theta the turn between
+// the two (from the turn's vector part, exact to rounding for small turns)
+double vertex_travel(const Vec3 &x0, const Quat &q0, const Vec3 &x1, const Quat &q1, double r);
+
 }    // namespace bcm
 
 #endif

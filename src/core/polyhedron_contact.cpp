@@ -369,6 +369,20 @@ bool no_axis_above(const ConvexBody &ref, int rf, const ConvexBody &inc, const s
   return depth_in(inc, mid, stop) <= stop;
 }
 
+// An upper bound of the separation of two cells along every axis, given the largest over their
+// face axes and crossing edge pairs, `axes` (doc/Howto_bcm.rst, "Contact detection"). Where
+// that is negative the cells interpenetrate, and it is the separation itself: the face normals
+// of their Minkowski difference are those axes. Otherwise a point of the clipped incident face
+// and its projection into the reference face are a pair of points, one in each cell, and the
+// separation is at most their distance.
+double separation_bound(const ConvexBody &ref, int rf, const std::vector<Vec3> &poly, double axes, double size)
+{
+  if (axes <= -1e-9 * size) return axes;
+  double nearest = BIG;
+  for (const Vec3 &p : poly) nearest = std::min(nearest, std::fabs(ref.normal[rf].dot(p) - ref.offset[rf]));
+  return poly.empty() ? std::numeric_limits<double>::infinity() : nearest;
+}
+
 }    // namespace
 
 int reduce_to_four(ContactPoint *p, int n, const Vec3 &normal)
@@ -418,12 +432,14 @@ bool still_separated(const ConvexBody &a, const ConvexBody &b, const SeparatingF
   }
 }
 
-bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m, SeparatingFeature *separating)
+bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m, SeparatingFeature *separating,
+             SeparationBound *bound)
 {
   m.npoints = 0;
   SeparatingFeature unused;
   SeparatingFeature &feature = separating ? *separating : unused;
   feature.kind = SeparatingFeature::NONE, feature.i = feature.j = -1;
+  if (bound) bound->used = false;
   if ((b.center - a.center).norm() > a.radius + b.radius + alert) return false;
   const FaceQuery fa = best_face(a, b, alert, feature.face_a);
   if (fa.sep > alert) {
@@ -453,11 +469,15 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   std::vector<Vec3> &poly = work.poly;
   clip_incident_face(ref, rf, inc, poly, work.tmp);
 
-  // the edge pairs, unless the clipped face shows that none can pass the floor (a margin covers
-  // rounding); cells of unknown inradius, the tests' reference, are searched in full
+  // the edge pairs, unless the separation bound carried over from an earlier call or the clipped
+  // face shows that none can pass the floor (a margin covers rounding); cells of unknown
+  // inradius, the tests' reference, are searched in full
   const bool shortcut = a.inradius >= 0.0 && b.inradius >= 0.0;
-  if (!shortcut || !no_axis_above(ref, rf, inc, poly, floor - 1e-9 * size)) {
-    const EdgeQuery ee = best_edges(a, b, alert, floor);
+  const double below = floor - 1e-9 * size;
+  if (bound) bound->used = bound->less_travel + bound->travel <= below;
+  if (!(bound && bound->used) && (!shortcut || !no_axis_above(ref, rf, inc, poly, below))) {
+    // (to bound the separation below, only the pairs that cannot pass the faces' are left out)
+    const EdgeQuery ee = best_edges(a, b, alert, bound ? sface : floor);
     if (ee.sep > alert) {
       feature.kind = SeparatingFeature::EDGES, feature.i = ee.ea, feature.j = ee.eb;
       return false;
@@ -473,6 +493,7 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
       m.npoints = 1;
       return true;
     }
+    if (bound) bound->less_travel = separation_bound(ref, rf, poly, std::max(sface, ee.sep), size) - bound->travel;
   }
 
   std::vector<ContactPoint> &pts = work.points;

@@ -8,6 +8,7 @@
 #include "core/convex_body.h"
 
 #include <cstdint>
+#include <limits>
 
 namespace bcm {
 
@@ -34,11 +35,26 @@ struct SeparatingFeature {
   std::int16_t face_a = -1, face_b = -1;    // a pair is kept per neighbour pair: kept small
 };
 
+// What a pair's tests carry over from one to the next to leave out the edge search
+// (doc/Howto_bcm.rst, "Contact detection"). travel is the caller's: how far the vertices of B can
+// have moved relative to A since the first test, summed from test to test (vertex_travel of B's
+// pose in A's frame). less_travel is collide's: an upper bound of the cells' separation along
+// every axis (their distance apart, or minus their depth of interpenetration) at a test, less
+// the travel then; plus the travel of a later test, a bound of the separation then. Where that
+// lies below what an edge pair must pass to be used, the search is left out (used).
+struct SeparationBound {
+  double travel = 0.0;
+  double less_travel = std::numeric_limits<double>::infinity();
+  bool used = false;
+};
+
 // Points of A and B closer than `alert` (a distance); false when none. On a false return,
 // `separating` (may be null) is the face or edge pair that separated them (NONE when it was the
 // bounding spheres, or when the clipped faces gave no point within alert).
+// With `bound` (may be null), the pair's separation bound is kept and used: the answer is the
+// same with or without it, bit for bit; only its cost changes.
 bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactManifold &m,
-             SeparatingFeature *separating = nullptr);
+             SeparatingFeature *separating = nullptr, SeparationBound *bound = nullptr);
 
 // Whether feature f still separates A and B by more than alert, by the test collide makes of
 // it: when true, collide would return false. The feature that separated two cells at one step

@@ -275,11 +275,11 @@ struct ApproachingPair {
     dir = unit_vector(rng), spin_a = spin * unit_vector(rng), spin_b = spin * unit_vector(rng);
     qa = random_rotation(rng), qb = random_rotation(rng);
   }
-  // a at the origin, b at `distance` along dir
-  void place_at(double distance, ConvexBody &a, ConvexBody &b) const
+  // a at the origin (or at `at`), b at `distance` along dir from it
+  void place_at(double distance, ConvexBody &a, ConvexBody &b, const Vec3 &at = Vec3::Zero()) const
   {
-    bcm::place(a0, qa.toRotationMatrix(), Vec3::Zero(), a);
-    bcm::place(b0, qb.toRotationMatrix(), distance * dir, b);
+    bcm::place(a0, qa.toRotationMatrix(), at, a);
+    bcm::place(b0, qb.toRotationMatrix(), at + distance * dir, b);
   }
   void turn()
   {
@@ -592,4 +592,97 @@ TEST(PolyhedronContact, FacesSunkIntoEachOtherSkipNoEdgePairThatSeparatesMore)
   EXPECT_GT(edge_contacts, 10);
   EXPECT_GT(sunk, 300);
   std::printf("face contacts %d, edge contacts %d, sunk in %d\n", face_contacts, edge_contacts, sunk);
+}
+
+TEST(ConvexBody, AVertexMovesNoFartherThanItsTravel)
+{
+  // a point at the bounding radius, square to the turn's axis, moves by the travel exactly when
+  // the body only turns, and by the shift when it only moves; every vertex of a random body,
+  // moved and turned at random, by at most the travel
+  const Quat q0 = Quat::Identity();
+  for (double angle : {1e-9, 1e-4, 0.3, 2.0, 3.1}) {
+    const Quat q1(Eigen::AngleAxisd(angle, Vec3::UnitZ()));
+    const Vec3 x(0.7, 0.0, 0.0);
+    EXPECT_NEAR(vertex_travel(Vec3::Zero(), q0, Vec3::Zero(), q1, 0.7), (q1 * x - x).norm(), 1e-15 * (1.0 + angle));
+    EXPECT_NEAR(vertex_travel(Vec3::Zero(), q0, Vec3::Zero(), q1, 0.7), 1.4 * std::sin(0.5 * angle), 1e-15);
+    // (the quaternion's sign does not matter)
+    EXPECT_NEAR(vertex_travel(Vec3::Zero(), q0, Vec3::Zero(), Quat(-q1.coeffs()), 0.7), 1.4 * std::sin(0.5 * angle), 1e-15);
+  }
+  EXPECT_EQ(vertex_travel(Vec3(1, 2, 3), q0, Vec3(1, 2, 3.5), q0, 0.7), 0.5);
+  Rng rng(8);
+  for (int t = 0; t < 200; ++t) {
+    std::vector<Vec3> pts;
+    for (int k = 0; k < 12; ++k) pts.push_back(0.5 * unit_vector(rng));
+    const Polyhedron hull = convex_hull(pts);
+    const ConvexBody body = convex_body(transformed(hull, Quat::Identity(), -mass_properties(hull).centroid), Vec3::Zero());
+    const Quat qa = random_rotation(rng);
+    const Quat qb = t % 2 ? random_rotation(rng) : (Quat(Eigen::AngleAxisd(1e-3 * t, unit_vector(rng))) * qa).normalized();
+    const Vec3 xa = unit_vector(rng), xb = xa + uniform(rng, 0.0, 0.01) * unit_vector(rng);
+    ConvexBody a, b;
+    bcm::place(body, qa.toRotationMatrix(), xa, a);
+    bcm::place(body, qb.toRotationMatrix(), xb, b);
+    const double travel = vertex_travel(xa, qa, xb, qb, body.radius);
+    double farthest = 0.0;
+    for (std::size_t k = 0; k < a.vertices.size(); ++k) farthest = std::max(farthest, (b.vertices[k] - a.vertices[k]).norm());
+    EXPECT_LE(farthest, travel + 1e-15) << "trial " << t;
+    EXPECT_GT(farthest, 0.5 * travel) << "trial " << t;
+  }
+}
+
+TEST(PolyhedronContact, ASeparationBoundCarriedOverByTheTravelChangesNotTheContact)
+{
+  // random hulls brought into contact, pressed slowly further while turning, as cells in
+  // contact from step to step, then pulled apart, the two drifting together by 1e-3 a step:
+  // with the travel of b's vertices in a's frame summed from call to call (what fix bcm/nscd
+  // passes), the contact found with the separation bound kept is the fresh test's, bit for bit,
+  // and the bound leaves out the edge search at many steps. A travel that leaves the motion out
+  // (always 0) leaves out searches that mattered once the cells part: the contact then differs
+  // at some steps.
+  Rng rng(17);
+  const double alert = 0.02;
+  int contacts = 0, bounded = 0, edge_contacts = 0, wrong = 0, wrong_bounded = 0;
+  for (int t = 0; t < 200; ++t) {
+    ApproachingPair pair(rng, 12 + t % 8, 2e-5, t % 3 ? 1.0 : 0.3);    // 2e-5 radians a step
+    const Vec3 drift = 1e-3 * unit_vector(rng);
+    SeparatingFeature kept, stale;
+    SeparationBound bound, stale_bound;    // the latter's travel stays 0
+    ConvexBody a, b;
+    double distance = 1.1;
+    int touched_at = -1;    // 3 steps before they first interpenetrate
+    Vec3 x_last = Vec3::Zero();
+    Quat q_last = Quat::Identity();
+    for (int step = 0; step < 400; ++step) {
+      // 2e-3 a step until 2 steps after they interpenetrate, then 2e-6 for 100 steps, then back by 2e-3
+      const int since = touched_at < 0 ? 0 : step - touched_at;
+      distance += since < 5 ? -2e-3 : since < 105 ? -2e-6 : 2e-3;
+      pair.place_at(distance, a, b, step * drift);
+      // b's pose in a's frame
+      const Vec3 x = pair.qa.conjugate() * (distance * pair.dir);
+      const Quat q = pair.qa.conjugate() * pair.qb;
+      if (step > 0) bound.travel += vertex_travel(x_last, q_last, x, q, pair.b0.radius);
+      x_last = x, q_last = q;
+      ContactManifold fresh, with_bound, with_stale;
+      const bool cf = collide(a, b, alert, fresh);
+      if (cf && touched_at < 0 && fresh.points[0].gap < 0.0) touched_at = step - 3;
+      if (!cf && since > 105) break;
+      const bool ck = collide(a, b, alert, with_bound, &kept, &bound);
+      expect_same_manifold(cf, fresh, ck, with_bound, t, step);
+      contacts += cf;
+      bounded += bound.used;
+      edge_contacts += cf && fresh.kind == ContactManifold::EDGE_EDGE;
+      const bool cs = collide(a, b, alert, with_stale, &stale, &stale_bound);
+      const bool differs = cs != cf || (cf && (with_stale.kind != fresh.kind || with_stale.npoints != fresh.npoints ||
+                                               !(with_stale.normal == fresh.normal)));
+      wrong += differs;
+      wrong_bounded += differs && stale_bound.used;
+      pair.turn();
+    }
+  }
+  EXPECT_GT(contacts, 5000);
+  EXPECT_GT(edge_contacts, 100);
+  EXPECT_GT(bounded, 200);
+  EXPECT_GT(wrong, 0);
+  EXPECT_EQ(wrong, wrong_bounded);
+  std::printf("in contact %d steps (%d edge on edge), edge search left out by the bound %d; with a travel of 0, "
+              "%d contacts differ\n", contacts, edge_contacts, bounded, wrong);
 }
