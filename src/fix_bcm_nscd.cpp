@@ -585,8 +585,10 @@ void FixBCMNSCD::post_run()
 {
   if (nsteps == 0) return;
   // what this fix and its contact history hold, over all ranks, per cell
-  double mine[3] = {memory_usage() + history->memory_usage(), double(atom->nlocal), double(total_edges_bounded)}, all[3];
-  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  double mine[4] = {memory_usage() + history->memory_usage(), double(atom->nlocal), double(total_edges_bounded),
+                    double(total_faces_bounded)};
+  double all[4];
+  MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
   // the cost of a sweep: the time inside the Gauss-Seidel loop; the rest of the solve (blocks,
   // Delassus blocks, warm start, bonds, history) is a cost per step
@@ -596,14 +598,14 @@ void FixBCMNSCD::post_run()
   utils::logmesg(lmp,
                  "Fix bcm/nscd {}: {} steps, {:.1f} sweeps per step, {} not converged, {} relaxed after a stall; "
                  "{}time per step {:.4g} s "
-                 "(detection {:.3g} us per cell, {:.0f} edge searches a step left out by a separation bound, solve set-up {:.3g} s per step, sweeps {:.3g} ns per contact point per sweep, "
+                 "(detection {:.3g} us per cell, {:.0f} edge and {:.0f} face searches a step left out by separation bounds, solve set-up {:.3g} s per step, sweeps {:.3g} ns per contact point per sweep, "
                  "{:.3g} per swept point); memory {:.0f} bytes per cell\n",
                  id, nsteps, double(total_sweeps) / nsteps, own_nonconverged, stalled,
                  comm->nprocs > 1 ? fmt::format("{} Gauss-Seidel between ranks, {:.1f}% of the points on cells several ranks touch; ",
                                                 gauss_seidel_steps, total_all_points > 0 ? 100.0 * double(total_shared_points) / double(total_all_points) : 0.0)
                                   : "",
                  (time_detect + time_solve) / nsteps,
-                 per_cell, all[2] / nsteps, (time_solve - time_sweeps) / nsteps, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
+                 per_cell, all[2] / nsteps, all[3] / nsteps, (time_solve - time_sweeps) / nsteps, per_point, per_swept, all[1] > 0.0 ? all[0] / all[1] : 0.0);
 }
 
 /* ---------------------------------------------------------------------- */

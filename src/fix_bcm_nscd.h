@@ -177,7 +177,8 @@ class FixBCMNSCD : public Fix {
   bigint gauss_seidel_steps = 0;    // on several ranks: the steps Gauss-Seidel between them
   bigint total_shared_points = 0, total_all_points = 0;    // points on shared cells, all points
   bigint total_sweeps, total_point_sweeps, total_swept_sweeps, last_swept, total_cells;
-  bigint total_edges_bounded = 0;    // cell pairs whose edge search a separation bound left out
+  // the edge searches and the searches of a cell's faces that a pair's separation bounds left out
+  bigint total_edges_bounded = 0, total_faces_bounded = 0;
   double time_detect, time_solve, time_sweeps;    // time_sweeps: inside nlgs_solve, part of time_solve
   int warnings;
 

@@ -178,6 +178,9 @@ bcm::SeparationBound &FixBCMNSCD::moved_bound(const CandidatePair &pair)
   bcm::Quat q;
   relative_pose(pair.a, pair.b, x, q);
   last.bound.travel += bcm::vertex_travel(last.x, last.q, x, q, shapes[pair.b].radius);
+  // a's pose in b's frame is the inverse of b's in a's
+  const bcm::Quat back = q.conjugate(), last_back = last.q.conjugate();
+  last.bound.travel_of_a += bcm::vertex_travel(-(last_back * last.x), last_back, -(back * x), back, shapes[pair.a].radius);
   last.x = x, last.q = q;
   return last.bound;
 }
@@ -203,12 +206,14 @@ void FixBCMNSCD::detect()
     // exact: a feature that still separates the pair is one the full test would find
     if (cached && bcm::still_separated(shape(a), shape(b), pair.separating, alert)) continue;
     const bcm::ConvexBody &sa = shape(a), &sb = shape(b);
-    // a pair's bound is kept from the first test that finds one on
+    // a pair's bounds are kept from the first test that finds one on
     bcm::SeparationBound first;
     bcm::SeparationBound &bound = pair.motion >= 0 ? moved_bound(pair) : first;
     const bool in_contact = bcm::collide(sa, sb, alert, m, &pair.separating, &bound);
-    total_edges_bounded += bound.used;
-    if (pair.motion < 0 && first.less_travel < std::numeric_limits<double>::infinity()) {
+    total_edges_bounded += bound.edges_used;
+    total_faces_bounded += bound.faces_used;
+    if (pair.motion < 0 && (first.less_travel < bcm::SeparationBound::NONE || first.other_faces_a < bcm::SeparationBound::NONE ||
+                            first.other_faces_b < bcm::SeparationBound::NONE)) {
       pair.motion = int(pair_motion.size());
       pair_motion.push_back({Vec3(), bcm::Quat(), first});
       relative_pose(a, b, pair_motion.back().x, pair_motion.back().q);

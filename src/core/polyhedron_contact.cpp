@@ -38,13 +38,15 @@ double face_separation(const ConvexBody &a, int f, const ConvexBody &b, double f
 struct FaceQuery {
   double sep = -BIG;
   int face = -1;
+  double others = -BIG;    // an upper bound of the separation along the other faces
 };
 
 // the face of a that separates b most (the lowest index of equals), or one that separates them
 // by more than alert. Face `first`, if any, is tried first: the last step's best face, its
-// separation a floor that ends the other faces' loops after a vertex or two. The result is the
-// same as in index order, but which separating face is returned.
-FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert, int first)
+// separation less `gap` a floor that ends the other faces' loops after a vertex or two (what a
+// loop ended so gives is an upper bound of that face's separation, below the floor). The result
+// is the same as in index order, but which separating face is returned.
+FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert, int first, double gap = 0.0)
 {
   FaceQuery q;
   const int nf = int(a.faces.size());
@@ -55,11 +57,36 @@ FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert, int 
   }
   for (int f = 0; f < nf; ++f) {
     if (f == first) continue;
-    const double s = face_separation(a, f, b, q.sep);
-    if (s > q.sep || (s == q.sep && f < q.face)) q.sep = s, q.face = f;
+    const double s = face_separation(a, f, b, q.sep - gap);
+    if (s > q.sep || (s == q.sep && f < q.face)) {
+      q.others = std::max(q.others, q.sep);
+      q.sep = s, q.face = f;
+    } else {
+      q.others = std::max(q.others, s);
+    }
     if (s > alert) break;    // a separating axis: no contact
   }
   return q;
+}
+
+// best_face, or, where the kept face's separation lies above the bound of the others (by a
+// margin for rounding), that face alone: the same answer (doc/Howto_bcm.rst, "Contact
+// detection"). `others` is the bound less the travel, `travel` that of b's vertices in a's frame;
+// with a bound to keep, the others are searched to `gap` below the best and their bound kept.
+FaceQuery kept_or_best_face(const ConvexBody &a, const ConvexBody &b, double alert, int first, double others,
+                            double travel, double gap, bool &kept)
+{
+  kept = false;
+  if (first >= 0 && first < int(a.faces.size()) && others < SeparationBound::NONE) {
+    const double s = face_separation(a, first, b);
+    if (s > others + travel + 1e-9 * (a.radius + b.radius)) {
+      kept = true;
+      FaceQuery q;
+      q.sep = s, q.face = first;
+      return q;
+    }
+  }
+  return best_face(a, b, alert, first, gap);
 }
 
 struct EdgeQuery {
@@ -439,14 +466,21 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   SeparatingFeature unused;
   SeparatingFeature &feature = separating ? *separating : unused;
   feature.kind = SeparatingFeature::NONE, feature.i = feature.j = -1;
-  if (bound) bound->used = false;
+  if (bound) bound->edges_used = false, bound->faces_used = 0;
   if ((b.center - a.center).norm() > a.radius + b.radius + alert) return false;
-  const FaceQuery fa = best_face(a, b, alert, feature.face_a);
+  const double size = a.radius + b.radius;
+  // with a bound kept, the other faces are searched to a hundredth of the cells' size below the
+  // best, so that the bound holds over the next tests
+  const double gap = bound ? 1e-2 * size : 0.0;
+  const double others_a = bound ? bound->other_faces_a : SeparationBound::NONE;
+  const double others_b = bound ? bound->other_faces_b : SeparationBound::NONE;
+  bool kept_a = false, kept_b = false;
+  const FaceQuery fa = kept_or_best_face(a, b, alert, feature.face_a, others_a, bound ? bound->travel : 0.0, gap, kept_a);
   if (fa.sep > alert) {
     feature.kind = SeparatingFeature::FACE_A, feature.i = fa.face;
     return false;
   }
-  const FaceQuery fb = best_face(b, a, alert, feature.face_b);
+  const FaceQuery fb = kept_or_best_face(b, a, alert, feature.face_b, others_b, bound ? bound->travel_of_a : 0.0, gap, kept_b);
   if (fb.sep > alert) {
     feature.kind = SeparatingFeature::FACE_B, feature.i = fb.face;
     return false;
@@ -454,7 +488,11 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   // (a cell of more faces than a hint can hold is searched in order)
   feature.face_a = std::int16_t(fa.face <= INT16_MAX ? fa.face : -1);
   feature.face_b = std::int16_t(fb.face <= INT16_MAX ? fb.face : -1);
-  const double size = a.radius + b.radius;
+  if (bound) {
+    bound->faces_used = int(kept_a) + int(kept_b);
+    if (!kept_a) bound->other_faces_a = feature.face_a >= 0 ? fa.others - bound->travel : SeparationBound::NONE;
+    if (!kept_b) bound->other_faces_b = feature.face_b >= 0 ? fb.others - bound->travel_of_a : SeparationBound::NONE;
+  }
   const double sface = std::max(fa.sep, fb.sep);
   // a face axis unless an edge pair separates clearly more: face contacts give stable manifolds
   const double edge_floor = sface + 1e-4 * size + 0.05 * std::fabs(sface);
@@ -474,8 +512,8 @@ bool collide(const ConvexBody &a, const ConvexBody &b, double alert, ContactMani
   // inradius, the tests' reference, are searched in full
   const bool shortcut = a.inradius >= 0.0 && b.inradius >= 0.0;
   const double below = floor - 1e-9 * size;
-  if (bound) bound->used = bound->less_travel + bound->travel <= below;
-  if (!(bound && bound->used) && (!shortcut || !no_axis_above(ref, rf, inc, poly, below))) {
+  if (bound) bound->edges_used = bound->less_travel + bound->travel <= below;
+  if (!(bound && bound->edges_used) && (!shortcut || !no_axis_above(ref, rf, inc, poly, below))) {
     // (to bound the separation below, only the pairs that cannot pass the faces' are left out)
     const EdgeQuery ee = best_edges(a, b, alert, bound ? sface : floor);
     if (ee.sep > alert) {

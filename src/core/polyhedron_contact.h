@@ -35,17 +35,22 @@ struct SeparatingFeature {
   std::int16_t face_a = -1, face_b = -1;    // a pair is kept per neighbour pair: kept small
 };
 
-// What a pair's tests carry over from one to the next to leave out the edge search
-// (doc/Howto_bcm.rst, "Contact detection"). travel is the caller's: how far the vertices of B can
-// have moved relative to A since the first test, summed from test to test (vertex_travel of B's
-// pose in A's frame). less_travel is collide's: an upper bound of the cells' separation along
-// every axis (their distance apart, or minus their depth of interpenetration) at a test, less
-// the travel then; plus the travel of a later test, a bound of the separation then. Where that
-// lies below what an edge pair must pass to be used, the search is left out (used).
+// What a pair's tests carry over from one to the next to leave out searches (doc/Howto_bcm.rst,
+// "Contact detection"). travel and travel_of_a are the caller's: how far the vertices of B can
+// have moved in A's frame, and those of A in B's frame, since the first test, summed from test
+// to test (vertex_travel of each cell's pose in the other's frame). The rest is collide's, each
+// a bound at a test less the travel then, so that plus the travel of a later test it is a bound
+// then: less_travel of the cells' separation along every axis (their distance apart, or minus
+// their depth of interpenetration), where it lies below what an edge pair must pass to be used,
+// the edge search is left out (edges_used); other_faces_a of the separation along A's faces but the
+// feature's face_a (less travel), where the latter's separation lies above it, the search of
+// A's faces is left out; other_faces_b likewise for B's (less travel_of_a).
 struct SeparationBound {
-  double travel = 0.0;
-  double less_travel = std::numeric_limits<double>::infinity();
-  bool used = false;
+  static constexpr double NONE = std::numeric_limits<double>::infinity();
+  double travel = 0.0, travel_of_a = 0.0;
+  double less_travel = NONE, other_faces_a = NONE, other_faces_b = NONE;
+  bool edges_used = false;
+  int faces_used = 0;    // A's or B's face search left out at the last test: 0, 1 or 2
 };
 
 // Points of A and B closer than `alert` (a distance); false when none. On a false return,

@@ -633,14 +633,14 @@ TEST(PolyhedronContact, ASeparationBoundCarriedOverByTheTravelChangesNotTheConta
 {
   // random hulls brought into contact, pressed slowly further while turning, as cells in
   // contact from step to step, then pulled apart, the two drifting together by 1e-3 a step:
-  // with the travel of b's vertices in a's frame summed from call to call (what fix bcm/nscd
-  // passes), the contact found with the separation bound kept is the fresh test's, bit for bit,
-  // and the bound leaves out the edge search at many steps. A travel that leaves the motion out
-  // (always 0) leaves out searches that mattered once the cells part: the contact then differs
-  // at some steps.
+  // with the travel of each cell's vertices in the other's frame summed from call to call (what
+  // fix bcm/nscd passes), the contact found with the separation bounds kept is the fresh test's,
+  // bit for bit, and the bounds leave out the edge search at many steps and most searches of a
+  // cell's faces. A travel that leaves the motion out (always 0) leaves out searches that
+  // mattered once the cells part: the contact then differs at some steps.
   Rng rng(17);
   const double alert = 0.02;
-  int contacts = 0, bounded = 0, edge_contacts = 0, wrong = 0, wrong_bounded = 0;
+  int contacts = 0, bounded = 0, faces_bounded = 0, edge_contacts = 0, wrong = 0, wrong_bounded = 0;
   for (int t = 0; t < 200; ++t) {
     ApproachingPair pair(rng, 12 + t % 8, 2e-5, t % 3 ? 1.0 : 0.3);    // 2e-5 radians a step
     const Vec3 drift = 1e-3 * unit_vector(rng);
@@ -659,7 +659,12 @@ TEST(PolyhedronContact, ASeparationBoundCarriedOverByTheTravelChangesNotTheConta
       // b's pose in a's frame
       const Vec3 x = pair.qa.conjugate() * (distance * pair.dir);
       const Quat q = pair.qa.conjugate() * pair.qb;
-      if (step > 0) bound.travel += vertex_travel(x_last, q_last, x, q, pair.b0.radius);
+      if (step > 0) {
+        bound.travel += vertex_travel(x_last, q_last, x, q, pair.b0.radius);
+        // a's pose in b's frame
+        bound.travel_of_a += vertex_travel(-(q_last.conjugate() * x_last), q_last.conjugate(), -(q.conjugate() * x),
+                                           q.conjugate(), pair.a0.radius);
+      }
       x_last = x, q_last = q;
       ContactManifold fresh, with_bound, with_stale;
       const bool cf = collide(a, b, alert, fresh);
@@ -668,21 +673,23 @@ TEST(PolyhedronContact, ASeparationBoundCarriedOverByTheTravelChangesNotTheConta
       const bool ck = collide(a, b, alert, with_bound, &kept, &bound);
       expect_same_manifold(cf, fresh, ck, with_bound, t, step);
       contacts += cf;
-      bounded += bound.used;
+      bounded += bound.edges_used;
+      faces_bounded += bound.faces_used;
       edge_contacts += cf && fresh.kind == ContactManifold::EDGE_EDGE;
       const bool cs = collide(a, b, alert, with_stale, &stale, &stale_bound);
       const bool differs = cs != cf || (cf && (with_stale.kind != fresh.kind || with_stale.npoints != fresh.npoints ||
                                                !(with_stale.normal == fresh.normal)));
       wrong += differs;
-      wrong_bounded += differs && stale_bound.used;
+      wrong_bounded += differs && (stale_bound.edges_used || stale_bound.faces_used > 0);
       pair.turn();
     }
   }
   EXPECT_GT(contacts, 5000);
   EXPECT_GT(edge_contacts, 100);
   EXPECT_GT(bounded, 200);
+  EXPECT_GT(faces_bounded, contacts);
   EXPECT_GT(wrong, 0);
   EXPECT_EQ(wrong, wrong_bounded);
-  std::printf("in contact %d steps (%d edge on edge), edge search left out by the bound %d; with a travel of 0, "
-              "%d contacts differ\n", contacts, edge_contacts, bounded, wrong);
+  std::printf("in contact %d steps (%d edge on edge), edge search left out by the bound %d, a cell's face search %d; "
+              "with a travel of 0, %d contacts differ\n", contacts, edge_contacts, bounded, faces_bounded, wrong);
 }
