@@ -53,6 +53,8 @@ void BCMRankExchange::attach(std::vector<bcm::SolverBody> *b, const std::vector<
   dv.assign(nall, Vec3::Zero());
   dw.assign(nall, Vec3::Zero());
   in_block.assign(nall, 0);
+  remote.assign(nall, 0.0);
+  remote_only = false;
   alone = lmp->comm->nprocs == 1 && lmp->atom->nghost == 0;
 }
 
@@ -81,15 +83,18 @@ void BCMRankExchange::split_masses(const std::vector<bcm::SolverContact> &contac
   // Gauss-Seidel needs every cell touched by one copy of each colour at most
   int clash = 0, clash_any = 0;
   for (int i = 0; i < nlocal; i++) {
+    const double own_copy = mult[i];
     mult[i] = 0.0;
     for (int k = 0; k < ncolors; k++) {
       const double u = users[std::size_t(i) * ncolors + k];
       mult[i] += u;
       clash |= u > 1.0;
     }
+    remote[i] = mult[i] > own_copy ? 1.0 : 0.0;
   }
   mode = MULTIPLICITY;
   lmp->comm->forward_comm(fix);
+  remote_only = true;
   MPI_Allreduce(&clash, &clash_any, 1, MPI_INT, MPI_MAX, lmp->world);
   gs_step = gauss_seidel_wanted && !alone && !clash_any;
   nphases = gs_step ? ncolors : 1;
@@ -203,8 +208,10 @@ int BCMRankExchange::pack_forward(int n, int *list, double *buf) const
     const int j = list[k];
     if (mode == MULTIPLICITY) {
       buf[m++] = mult[j];
+      buf[m++] = remote[j];
       continue;
     }
+    if (remote_only && remote[j] == 0.0) continue;
     for (int d = 0; d < 3; d++) buf[m++] = (*bodies)[j].v[d];
     for (int d = 0; d < 3; d++) buf[m++] = (*bodies)[j].w[d];
   }
@@ -217,8 +224,10 @@ void BCMRankExchange::unpack_forward(int n, int first, double *buf)
   for (int i = first; i < first + n; i++) {
     if (mode == MULTIPLICITY) {
       mult[i] = buf[m++];
+      remote[i] = buf[m++];
       continue;
     }
+    if (remote_only && remote[i] == 0.0) continue;
     for (int d = 0; d < 3; d++) (*bodies)[i].v[d] = buf[m++];
     for (int d = 0; d < 3; d++) (*bodies)[i].w[d] = buf[m++];
   }
@@ -232,6 +241,7 @@ int BCMRankExchange::pack_reverse(int n, int first, double *buf) const
       for (int k = 0; k < ncolors; k++) buf[m++] = users[std::size_t(i) * ncolors + k];
       continue;
     }
+    if (remote_only && remote[i] == 0.0) continue;    // (no point moved this copy)
     for (int d = 0; d < 3; d++) buf[m++] = dv[i][d];
     for (int d = 0; d < 3; d++) buf[m++] = dw[i][d];
   }
@@ -247,6 +257,7 @@ void BCMRankExchange::unpack_reverse(int n, int *list, double *buf)
       for (int q = 0; q < ncolors; q++) users[std::size_t(j) * ncolors + q] += buf[m++];
       continue;
     }
+    if (remote_only && remote[j] == 0.0) continue;
     for (int d = 0; d < 3; d++) dv[j][d] += buf[m++];
     for (int d = 0; d < 3; d++) dw[j][d] += buf[m++];
   }

@@ -7,7 +7,8 @@
 // (doc/Howto_bcm.rst, "Parallel scheme"). Gauss-Seidel between ranks (the default): a sweep
 // runs in phases, one per colour of ranks; a rank sweeps the points on cells that other ranks'
 // points move too (shared cells) in its colour's phase only, and after each phase the cells'
-// velocity changes go to their owners and the owners' velocities out to the ghosts. Jacobi
+// velocity changes go to their owners and the owners' velocities out to the ghosts (of the
+// cells that a copy other than the owner's has points on: no point reads the others). Jacobi
 // between ranks (ranks jacobi, and whenever the colours do not separate the ranks sharing a
 // cell): one phase, a cell touched by contacts of k ranks has its inverse mass and inertia
 // times k within a sweep (mass splitting), and so has a block of cells its stiffness divided by
@@ -88,6 +89,11 @@ class BCMRankExchange : public bcm::RankExchange {
   std::vector<bcm::Vec3> dv, dw;    // per cell: the impulses (rigid) or velocity changes (block) of the sweep
   std::vector<char> in_block;
   bool alone = false;    // one rank and no ghost copies: the sweeps' velocities are final
+  // per cell, known to every copy after split_masses: a copy other than the owner's has points
+  // on it. From then to the end of the step only those cells' velocities and changes are sent:
+  // the others are moved by their owner alone, and their ghost copies are read by no point
+  std::vector<double> remote;
+  bool remote_only = false;
 };
 
 }    // namespace LAMMPS_NS
