@@ -106,9 +106,10 @@ class FixBCMNSCD : public Fix {
     int motion;    // its element of pair_motion once a test has bounded its separation, or -1
   };
   std::vector<CandidatePair> candidates;
-  // per candidate pair whose separation a test has bounded since the list was built: b's pose
-  // in a's frame at its last test and the bound, whose travel is that of b's vertices in a's
-  // frame since (the two cells' common motion, most of theirs in a compaction, does not count)
+  // per candidate pair whose separation a test has bounded since the list was built (along
+  // every axis, or along its cells' faces): b's pose in a's frame at its last test and the
+  // bounds, whose travels are those of b's vertices in a's frame and of a's in b's since (the
+  // two cells' common motion, most of theirs in a compaction, does not count)
   struct PairMotion {
     bcm::Vec3 x;
     bcm::Quat q;

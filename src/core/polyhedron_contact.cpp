@@ -45,14 +45,16 @@ struct FaceQuery {
 // by more than alert. Face `first`, if any, is tried first: the last step's best face, its
 // separation less `gap` a floor that ends the other faces' loops after a vertex or two (what a
 // loop ended so gives is an upper bound of that face's separation, below the floor). The result
-// is the same as in index order, but which separating face is returned.
-FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert, int first, double gap = 0.0)
+// is the same as in index order, but which separating face is returned. `first_sep`, if given,
+// is face first's separation, computed already.
+FaceQuery best_face(const ConvexBody &a, const ConvexBody &b, double alert, int first, double gap = 0.0,
+                    const double *first_sep = nullptr)
 {
   FaceQuery q;
   const int nf = int(a.faces.size());
   if (first >= nf) first = -1;
   if (first >= 0) {
-    q.sep = face_separation(a, first, b), q.face = first;
+    q.sep = first_sep ? *first_sep : face_separation(a, first, b), q.face = first;
     if (q.sep > alert) return q;
   }
   for (int f = 0; f < nf; ++f) {
@@ -85,6 +87,7 @@ FaceQuery kept_or_best_face(const ConvexBody &a, const ConvexBody &b, double ale
       q.sep = s, q.face = first;
       return q;
     }
+    return best_face(a, b, alert, first, gap, &s);
   }
   return best_face(a, b, alert, first, gap);
 }

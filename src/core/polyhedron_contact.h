@@ -42,9 +42,9 @@ struct SeparatingFeature {
 // a bound at a test less the travel then, so that plus the travel of a later test it is a bound
 // then: less_travel of the cells' separation along every axis (their distance apart, or minus
 // their depth of interpenetration), where it lies below what an edge pair must pass to be used,
-// the edge search is left out (edges_used); other_faces_a of the separation along A's faces but the
-// feature's face_a (less travel), where the latter's separation lies above it, the search of
-// A's faces is left out; other_faces_b likewise for B's (less travel_of_a).
+// the edge search is left out (edges_used); other_faces_a of the separation along A's faces but
+// the feature's face_a (less travel), where the latter's separation lies above it, the search
+// of A's faces is left out; other_faces_b likewise for B's (less travel_of_a).
 struct SeparationBound {
   static constexpr double NONE = std::numeric_limits<double>::infinity();
   double travel = 0.0, travel_of_a = 0.0;
